@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.25)
+project(btrl VERSION 0.1.0 LANGUAGES CXX)
+
+# Options: plain switches with defaults; the README's two commands use the defaults.
+option(BTRL_BUILD_TESTS "Build unit, integration and fuzz tests" ON)
+option(BTRL_WERROR "Treat compiler warnings as errors" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+# RelWithDebInfo defaults to -O2; the engine and rollouts are hot loops, so use -O3 everywhere.
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O3 -g -DNDEBUG")
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(BTRL_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+include_directories(${PROJECT_SOURCE_DIR})
+
+if(BTRL_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+include(cmake/btrl_helpers.cmake)
+
+# Dependency order: each module may only use the ones added before it.
+add_subdirectory(core/common)
+add_subdirectory(core/bt)
+add_subdirectory(core/tasks)
+add_subdirectory(core/rl)
+add_subdirectory(idl)
+add_subdirectory(workers)
+add_subdirectory(storage)
+add_subdirectory(scheduler)
+add_subdirectory(services)
+if(BTRL_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
