@@ -1,1 +1,15 @@
-# (filled in by later modules)
+# btrl_rl: SAC (explicit-gradient learner + autograd reference), Adam, replay buffer. LibTorch only;
+# no transport, no storage.
+find_package(Torch REQUIRED)
+
+add_library(btrl_rl mlp.cc adam.cc replay_buffer.cc sac_learner.cc torch_threads.cc)
+target_link_libraries(btrl_rl PUBLIC btrl_common ${TORCH_LIBRARIES})
+
+# The autograd reference is only for tests and the benchmark; kept apart so the product's code does
+# not pull torch/torch.h into its compile.
+add_library(btrl_rl_reference sac_autograd.cc)
+target_link_libraries(btrl_rl_reference PUBLIC btrl_rl)
+
+btrl_test(NAME rl_test
+  SOURCES mlp_test.cc adam_test.cc squashed_gaussian_test.cc replay_buffer_test.cc sac_learner_test.cc
+  LIBS btrl_rl btrl_rl_reference)
