@@ -1,1 +1,25 @@
-# (filled in by later modules)
+# btrl_bt: the Behavior Tree engine. Parses BehaviorTree.CPP v4 XML into an immutable Tree and
+# ticks per-episode TreeInstances. Depends on btrl_common; tinyxml2 is an implementation detail.
+find_package(tinyxml2 REQUIRED)
+
+set(BTRL_BT_SOURCES
+  blackboard.cc
+  factory.cc
+  hooks.cc
+  node_init.cc
+  node_status.cc
+  parameter_space.cc
+  port.cc
+  tree.cc
+  tree_instance.cc
+  internal/builtin_nodes.cc
+  internal/control_nodes.cc
+  internal/decorator_nodes.cc
+  internal/executor.cc
+  internal/port_binder.cc
+  internal/tree_compiler.cc
+)
+
+add_library(btrl_bt ${BTRL_BT_SOURCES})
+target_include_directories(btrl_bt PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(btrl_bt PUBLIC btrl_common PRIVATE tinyxml2::tinyxml2)

@@ -1,0 +1,10 @@
+// Out-of-line destructors anchor the hook interfaces' vtables in btrl_bt.
+#include "core/bt/action_observer.h"
+#include "core/bt/parameter_source.h"
+
+namespace btrl::bt {
+
+ParameterSource::~ParameterSource() = default;
+ActionObserver::~ActionObserver() = default;
+
+}  // namespace btrl::bt

@@ -1,0 +1,379 @@
+#include "core/bt/internal/executor.h"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <limits>
+
+#include "core/bt/internal/builtin_nodes.h"
+
+namespace btrl::bt {
+namespace internal {
+
+const bool kNeverSet = false;
+const bool kAlwaysSet = true;
+
+void ReportUnsetRead(NodeContext* ctx, int port) {
+  if (ctx != nullptr && ctx->executor != nullptr) ctx->executor->OnUnsetRead(ctx->node, port);
+}
+
+namespace {
+
+void* ValueAddress(PortValue& v) {
+  return std::visit([](auto& x) -> void* { return &x; }, v);
+}
+
+}  // namespace
+
+Executor::Executor(std::shared_ptr<const Tree> tree, const InstanceOptions& opts)
+    : tree_(std::move(tree)),
+      ct_(*tree_->compiled_),
+      host_(opts.host),
+      params_(opts.params),
+      observer_(opts.observer),
+      clock_(opts.clock != nullptr ? opts.clock : &own_clock_) {}
+
+StatusOr<std::unique_ptr<Executor>> Executor::Create(std::shared_ptr<const Tree> tree,
+                                                     const InstanceOptions& opts) {
+  std::unique_ptr<Executor> e(new Executor(std::move(tree), opts));
+  BTRL_RETURN_IF_ERROR(e->Build());
+  return e;
+}
+
+Status Executor::Build() {
+  // Everything handles point into is sized here, once, before any handle is made.
+  const size_t n = ct_.nodes.size();
+  slots_.reserve(ct_.slots.size());
+  for (const SlotDef& def : ct_.slots) {
+    if (def.initial) {
+      slots_.push_back(Slot{*def.initial, true});
+    } else {
+      slots_.push_back(Slot{DefaultPortValue(def.type), false});
+    }
+  }
+  learn_ = ct_.learn_initial;
+  contexts_.resize(n);
+  nodes_.resize(n);
+  leaves_.reserve(n);
+  for (const auto& [key, slot] : ct_.root_keys) blackboard_.AddTreeEntry(key, &slots_[slot]);
+
+  for (size_t i = 0; i < n; ++i) {
+    const CompiledNode& d = ct_.nodes[i];
+    RtNode& r = nodes_[i];
+    contexts_[i] = NodeContext{this, static_cast<int>(i)};
+    r.kind = d.kind;
+    r.num_children = static_cast<int32_t>(d.children.size());
+    r.children = d.children.data();
+    r.an_index = d.an_index;
+    const NodeInit init(this, static_cast<int>(i));
+    if (d.manifest != nullptr) {
+      auto leaf = d.manifest->build(init, host_, *d.manifest);
+      if (!leaf.ok()) {
+        return Status(leaf.status().code(), ct_.Where(d.line) + leaf.status().message());
+      }
+      r.leaf = leaf->get();
+      leaves_.push_back(std::move(leaf).value());
+    } else if (!d.ports->empty()) {
+      r.arg0 = init.Input<int>((*d.ports)[0].name());
+      if (d.ports->size() > 1) r.arg1 = init.Input<int>((*d.ports)[1].name());
+      for (const PortBinding& b : d.bindings) {
+        r.dynamic_args = r.dynamic_args || b.kind == PortBinding::Kind::kBlackboard;
+      }
+    }
+    if (!init_error_.ok()) return init_error_;
+    if (pending_fail_) return error_;  // a constructor read an unset blackboard entry
+  }
+  return Status::Ok();
+}
+
+PortAccess Executor::Bind(int node, std::string_view port, PortType type, bool write) {
+  const CompiledNode& d = ct_.nodes[node];
+  const PortList& ports = *d.ports;
+  auto fail = [&](const std::string& why) {
+    if (init_error_.ok()) {
+      init_error_ = InvalidArgumentError(ct_.Where(d.line) + "node " + d.id + " asks for port '" +
+                                         std::string(port) + "' " + why);
+    }
+    return PortAccess{};
+  };
+  size_t k = 0;
+  while (k < ports.size() && ports[k].name() != port) ++k;
+  if (k == ports.size()) return fail("which it does not declare in ProvidedPorts()");
+  const PortInfo& p = ports[k];
+  if (p.type() != type) {
+    return fail(std::string("as ") + PortTypeName(type) + ", but declares it " +
+                PortTypeName(p.type()));
+  }
+  if (write ? !p.writes() : !p.reads()) {
+    return fail(std::string(write ? "to write" : "to read") + ", but it is an " +
+                PortDirectionName(p.direction()) + " port");
+  }
+  const PortBinding& b = d.bindings[k];
+  const bool* always = &kAlwaysSet;
+  switch (b.kind) {
+    case PortBinding::Kind::kUnconnected:
+      return PortAccess{};
+    case PortBinding::Kind::kLiteral:
+      // Literals live in the shared, immutable tree; only Input handles (read-only) reach here.
+      return PortAccess{ValueAddress(const_cast<PortValue&>(ct_.literals[b.index])),
+                        const_cast<bool*>(always), &contexts_[node], static_cast<int>(k)};
+    case PortBinding::Kind::kLearnable:
+      return PortAccess{&learn_[b.index], const_cast<bool*>(always), &contexts_[node],
+                        static_cast<int>(k)};
+    case PortBinding::Kind::kBlackboard:
+      return PortAccess{ValueAddress(slots_[b.index].value), &slots_[b.index].set,
+                        &contexts_[node], static_cast<int>(k)};
+  }
+  return PortAccess{};
+}
+
+std::string Executor::Describe(int32_t i) const {
+  const CompiledNode& d = ct_.nodes[i];
+  std::string s = ct_.Where(d.line) + "node " + d.id;
+  if (d.name != d.id) s += " '" + d.name + "'";
+  return s + " (" + d.path + ")";
+}
+
+void Executor::RecordError(Status s) {
+  if (error_.ok()) error_ = std::move(s);
+}
+
+void Executor::Fail(Status s) {
+  RecordError(std::move(s));
+  fatal_ = true;
+}
+
+void Executor::OnUnsetRead(int node, int port) {
+  const CompiledNode& d = ct_.nodes[node];
+  RecordError(FailedPreconditionError(Describe(node) + ": input port '" +
+                                      (*d.ports)[port].name() + "' reads blackboard entry " +
+                                      d.bindings[port].key + ", which is not set"));
+  pending_fail_ = true;
+}
+
+NodeStatus Executor::TickRoot() {
+  if (fatal_) return status_ = NodeStatus::kFailure;
+  NodeStatus s = NodeStatus::kFailure;
+  try {
+    s = Tick(0);
+  } catch (const std::exception& e) {
+    Fail(InternalError(Describe(current_) + ": threw during the tick: " + e.what()));
+  } catch (...) {
+    Fail(InternalError(Describe(current_) + ": threw a non-standard exception during the tick"));
+  }
+  if (fatal_) {
+    SafeHalt();
+    return status_ = NodeStatus::kFailure;
+  }
+  status_ = s;
+  if (IsCompleted(s)) nodes_[0].status = NodeStatus::kIdle;  // the next Tick starts over
+  return s;
+}
+
+void Executor::HaltRoot() {
+  SafeHalt();
+  if (!fatal_) status_ = NodeStatus::kIdle;
+}
+
+void Executor::SafeHalt() {
+  try {
+    HaltNode(0);
+  } catch (const std::exception& e) {
+    Fail(InternalError(Describe(current_) + ": threw while halting: " + e.what()));
+  } catch (...) {
+    Fail(InternalError(Describe(current_) + ": threw while halting"));
+  }
+  // After a throw some nodes may be left running; nothing may think so any more.
+  if (fatal_) {
+    for (RtNode& n : nodes_) n.status = NodeStatus::kIdle;
+  }
+}
+
+NodeStatus Executor::Tick(int32_t i) {
+  RtNode& n = nodes_[i];
+  current_ = i;
+  NodeStatus s;
+  switch (n.kind) {
+    case NodeKind::kCondition: s = TickCondition(n, i); break;
+    case NodeKind::kSyncAction: s = TickSyncAction(n, i); break;
+    case NodeKind::kStatefulAction: s = TickStatefulAction(n, i); break;
+    case NodeKind::kAlwaysSuccess: s = TickConstant(i, NodeStatus::kSuccess); break;
+    case NodeKind::kAlwaysFailure: s = TickConstant(i, NodeStatus::kFailure); break;
+    case NodeKind::kSequence: s = TickSequence(n); break;
+    case NodeKind::kSequenceWithMemory: s = TickSequenceWithMemory(n); break;
+    case NodeKind::kReactiveSequence: s = TickReactiveSequence(n); break;
+    case NodeKind::kFallback: s = TickFallback(n); break;
+    case NodeKind::kReactiveFallback: s = TickReactiveFallback(n); break;
+    case NodeKind::kParallel: s = TickParallel(n, i); break;
+    case NodeKind::kInverter: s = TickInverter(n); break;
+    case NodeKind::kForceSuccess: s = TickForce(n, NodeStatus::kSuccess); break;
+    case NodeKind::kForceFailure: s = TickForce(n, NodeStatus::kFailure); break;
+    case NodeKind::kRetryUntilSuccessful: s = TickRetry(n, i); break;
+    case NodeKind::kRepeat: s = TickRepeat(n, i); break;
+    case NodeKind::kKeepRunningUntilFailure: s = TickKeepRunningUntilFailure(n); break;
+    case NodeKind::kTimeout: s = TickTimeout(n, i); break;
+    case NodeKind::kDelay: s = TickDelay(n, i); break;
+    case NodeKind::kSubTree: s = TickSubTree(n); break;
+    default: s = NodeStatus::kFailure; break;
+  }
+  n.status = s;
+  return s;
+}
+
+NodeStatus Executor::LeafFault(int32_t i, NodeStatus returned, const char* callback) {
+  if (pending_fail_) {
+    pending_fail_ = false;  // OnUnsetRead recorded the reason
+  } else {
+    RecordError(InternalError(Describe(i) + ": " + callback + "() returned " +
+                              NodeStatusName(returned) + ", which this kind of node may not return"));
+  }
+  return NodeStatus::kFailure;
+}
+
+NodeStatus Executor::TickCondition(RtNode& n, int32_t i) {
+  const NodeStatus s = static_cast<ConditionNode*>(n.leaf)->Check();
+  if (IsCompleted(s) && !pending_fail_) [[likely]] return s;
+  return LeafFault(i, s, "Check");
+}
+
+NodeStatus Executor::TickSyncAction(RtNode& n, int32_t i) {
+  if (n.an_index > 0 || observer_ != nullptr) {
+    if (!StartAction(i)) return NodeStatus::kFailure;
+  }
+  NodeStatus s = static_cast<SyncActionNode*>(n.leaf)->Run();
+  if (!IsCompleted(s) || pending_fail_) [[unlikely]] s = LeafFault(i, s, "Run");
+  if (observer_ != nullptr) EndAction(i, s, /*halted=*/false);
+  return s;
+}
+
+NodeStatus Executor::TickStatefulAction(RtNode& n, int32_t i) {
+  auto* leaf = static_cast<StatefulActionNode*>(n.leaf);
+  NodeStatus s;
+  const char* callback;
+  if (n.status == NodeStatus::kIdle) {
+    if (n.an_index > 0 || observer_ != nullptr) {
+      if (!StartAction(i)) return NodeStatus::kFailure;
+    }
+    s = leaf->OnStart();
+    callback = "OnStart";
+  } else if (n.status == NodeStatus::kRunning) {
+    s = leaf->OnRunning();
+    callback = "OnRunning";
+  } else {
+    return n.status;  // finished and not reset by its parent: BT.CPP returns the old result
+  }
+  if (s == NodeStatus::kIdle || pending_fail_) [[unlikely]] {
+    // The engine fails it; if it thinks it is running, stop what it started.
+    if (s == NodeStatus::kRunning) leaf->OnHalted();
+    s = LeafFault(i, s, callback);
+  }
+  if (observer_ != nullptr && s != NodeStatus::kRunning) EndAction(i, s, /*halted=*/false);
+  return s;
+}
+
+NodeStatus Executor::TickConstant(int32_t i, NodeStatus result) {
+  if (observer_ != nullptr) {
+    if (!StartAction(i)) return NodeStatus::kFailure;
+    EndAction(i, result, /*halted=*/false);
+  }
+  return result;
+}
+
+std::span<double> Executor::Theta(int32_t i) {
+  const CompiledNode& d = ct_.nodes[i];
+  if (d.an_index == 0) return {};
+  const size_t m = ct_.space.actions()[d.an_index - 1].components.size();
+  return std::span<double>(learn_.data() + d.learn_offset, m);
+}
+
+bool Executor::StartAction(int32_t i) {
+  const CompiledNode& d = ct_.nodes[i];
+  const std::span<double> theta = Theta(i);
+  if (d.an_index > 0) {
+    const ParameterizedAction& an = ct_.space.actions()[d.an_index - 1];
+    const std::string who = Describe(i) + ": parameterized action " + std::to_string(an.index);
+    if (params_ == nullptr) {
+      Fail(FailedPreconditionError(who + " started, but the instance has no ParameterSource"));
+      return false;
+    }
+    std::fill(theta.begin(), theta.end(), std::numeric_limits<double>::quiet_NaN());
+    const Status s = params_->SelectParameters(an, theta);
+    if (!s.ok()) {
+      Fail(Status(s.code(), who + ": the parameter source failed: " + s.message()));
+      return false;
+    }
+    for (size_t k = 0; k < theta.size(); ++k) {
+      const ParamComponent& c = an.components[k];
+      if (!std::isfinite(theta[k])) {
+        Fail(InvalidArgumentError(who + ": component " + std::to_string(k) + " '" + c.name +
+                                  "' is " + (std::isnan(theta[k]) ? "NaN" : "infinite")));
+        return false;
+      }
+      theta[k] = std::clamp(theta[k], c.lo, c.hi);
+    }
+  }
+  if (observer_ != nullptr) {
+    const ActionInfo info{d.an_index, d.id, d.name, d.path, d.line,
+                          d.an_index > 0 ? &ct_.space.actions()[d.an_index - 1] : nullptr};
+    observer_->OnActionStart(info, theta);
+  }
+  return true;
+}
+
+void Executor::EndAction(int32_t i, NodeStatus result, bool halted) {
+  const CompiledNode& d = ct_.nodes[i];
+  const ActionInfo info{d.an_index, d.id, d.name, d.path, d.line,
+                        d.an_index > 0 ? &ct_.space.actions()[d.an_index - 1] : nullptr};
+  observer_->OnActionEnd(info, result, halted);
+}
+
+bool Executor::ReadArgs(RtNode& n, int32_t i, int* a0, int* a1) {
+  *a0 = n.arg0.Get();
+  *a1 = n.kind == NodeKind::kParallel ? n.arg1.Get() : 0;
+  if (!n.dynamic_args) return true;  // literals were checked at load time
+  if (pending_fail_) {
+    pending_fail_ = false;
+    return false;
+  }
+  const Status s = CheckBuiltinArgs(n.kind, *a0, *a1, n.num_children);
+  if (!s.ok()) {
+    RecordError(InvalidArgumentError(Describe(i) + ": " + s.message()));
+    return false;
+  }
+  return true;
+}
+
+void Executor::HaltChild(int32_t i) {
+  if (nodes_[i].status == NodeStatus::kRunning) HaltNode(i);
+  nodes_[i].status = NodeStatus::kIdle;
+}
+
+void Executor::ResetChildren(const RtNode& n) {
+  for (int32_t k = 0; k < n.num_children; ++k) HaltChild(n.children[k]);
+}
+
+void Executor::HaltNode(int32_t i) {
+  RtNode& n = nodes_[i];
+  current_ = i;
+  switch (CategoryOf(n.kind)) {
+    case NodeCategory::kCondition:
+      break;
+    case NodeCategory::kAction:
+      if (n.kind == NodeKind::kStatefulAction && n.status == NodeStatus::kRunning) {
+        static_cast<StatefulActionNode*>(n.leaf)->OnHalted();
+        if (observer_ != nullptr) EndAction(i, NodeStatus::kIdle, /*halted=*/true);
+      }
+      break;
+    case NodeCategory::kControl:
+    case NodeCategory::kDecorator:
+      ResetChildren(n);
+      // SequenceWithMemory keeps its place when halted (BT.CPP leaves current_child_idx_).
+      if (n.kind != NodeKind::kSequenceWithMemory) n.idx = 0;
+      n.aux = 0;
+      break;
+  }
+  n.status = NodeStatus::kIdle;
+}
+
+}  // namespace internal
+}  // namespace btrl::bt

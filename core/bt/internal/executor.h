@@ -1,0 +1,147 @@
+// Executor: the engine behind a TreeInstance. It holds one flat RtNode per node of the compiled
+// tree (pre-order, so a node's state sits next to its parent's), the leaf objects, the blackboard
+// slots and the learnable values, and ticks and halts them with BehaviorTree.CPP v4 semantics.
+// Leaves and halting live in executor.cc, control nodes in control_nodes.cc, decorators in
+// decorator_nodes.cc. Internal to btrl_bt.
+//
+// Thread safety: none (see TreeInstance).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "core/bt/action_observer.h"
+#include "core/bt/blackboard.h"
+#include "core/bt/host.h"
+#include "core/bt/leaf_node.h"
+#include "core/bt/node_init.h"
+#include "core/bt/parameter_source.h"
+#include "core/bt/port_handles.h"
+#include "core/bt/tree.h"
+#include "core/bt/internal/compiled_tree.h"
+#include "core/common/clock.h"
+#include "core/common/status.h"
+
+namespace btrl::bt::internal {
+
+// Identifies a node to the port handles it handed out (for error reports).
+class NodeContext {
+ public:
+  Executor* executor = nullptr;
+  int node = -1;
+};
+
+// The flags handles of literals and learnables point at.
+extern const bool kAlwaysSet;
+
+// The mutable state of one node. Fields are reused by kind:
+//   idx: current child (Sequence*, Fallback), successes (Parallel), attempts (Retry),
+//        cycles (Repeat), 1 while started (Timeout, Delay)
+//   aux: failures (Parallel)
+//   t0:  start time in microseconds (Timeout, Delay)
+struct RtNode {
+  NodeKind kind = NodeKind::kSequence;
+  NodeStatus status = NodeStatus::kIdle;
+  bool dynamic_args = false;  // built-in arguments come from the blackboard: check them per tick
+  int32_t num_children = 0;
+  const int32_t* children = nullptr;
+  int32_t idx = 0;
+  int32_t aux = 0;
+  int32_t an_index = 0;
+  int64_t t0 = 0;
+  LeafNode* leaf = nullptr;
+  Input<int> arg0;  // Parallel success_count, num_attempts, num_cycles, msec, delay_msec
+  Input<int> arg1;  // Parallel failure_count
+};
+
+class Executor {
+ public:
+  static StatusOr<std::unique_ptr<Executor>> Create(std::shared_ptr<const Tree> tree,
+                                                    const InstanceOptions& opts);
+
+  NodeStatus TickRoot();
+  void HaltRoot();
+  NodeStatus status() const { return status_; }
+  const Status& error() const { return error_; }
+  Blackboard& blackboard() { return blackboard_; }
+  const Blackboard& blackboard() const { return blackboard_; }
+  const Tree& tree() const { return *tree_; }
+
+  // For NodeInit and the port handles.
+  PortAccess Bind(int node, std::string_view port, PortType type, bool write);
+  void OnUnsetRead(int node, int port);
+  const CompiledNode& def(int node) const { return ct_.nodes[node]; }
+  const Clock& clock() const { return *clock_; }
+
+ private:
+  Executor(std::shared_ptr<const Tree> tree, const InstanceOptions& opts);
+  Status Build();
+
+  // executor.cc: dispatch, leaves, halting, errors.
+  NodeStatus Tick(int32_t i);
+  void HaltNode(int32_t i);
+  // BT.CPP's haltChild: halt it if running, then mark it idle.
+  void HaltChild(int32_t i);
+  void ResetChildren(const RtNode& n);
+  NodeStatus TickCondition(RtNode& n, int32_t i);
+  NodeStatus TickSyncAction(RtNode& n, int32_t i);
+  NodeStatus TickStatefulAction(RtNode& n, int32_t i);
+  NodeStatus TickConstant(int32_t i, NodeStatus result);
+  // Selects parameters and notifies the observer; false when the tick must stop.
+  bool StartAction(int32_t i);
+  void EndAction(int32_t i, NodeStatus result, bool halted);
+  std::span<double> Theta(int32_t i);
+  NodeStatus LeafFault(int32_t i, NodeStatus returned, const char* callback);
+  // Reads the built-in's integer arguments; false (node fails) when unset or invalid.
+  bool ReadArgs(RtNode& n, int32_t i, int* a0, int* a1);
+  void SafeHalt();
+  void RecordError(Status s);
+  void Fail(Status s);  // fatal: the tick stops
+  std::string Describe(int32_t i) const;
+
+  // control_nodes.cc
+  NodeStatus TickSequence(RtNode& n);
+  NodeStatus TickSequenceWithMemory(RtNode& n);
+  NodeStatus TickReactiveSequence(RtNode& n);
+  NodeStatus TickFallback(RtNode& n);
+  NodeStatus TickReactiveFallback(RtNode& n);
+  NodeStatus TickParallel(RtNode& n, int32_t i);
+  void HaltReactiveSiblings(const RtNode& n, int32_t running);
+
+  // decorator_nodes.cc
+  NodeStatus TickInverter(RtNode& n);
+  NodeStatus TickForce(RtNode& n, NodeStatus result);
+  NodeStatus TickRetry(RtNode& n, int32_t i);
+  NodeStatus TickRepeat(RtNode& n, int32_t i);
+  NodeStatus TickKeepRunningUntilFailure(RtNode& n);
+  NodeStatus TickTimeout(RtNode& n, int32_t i);
+  NodeStatus TickDelay(RtNode& n, int32_t i);
+  NodeStatus TickSubTree(RtNode& n);
+
+  std::shared_ptr<const Tree> tree_;
+  const CompiledTree& ct_;
+  Host* host_;
+  ParameterSource* params_;
+  ActionObserver* observer_;
+  SteadyClock own_clock_;
+  const Clock* clock_;
+
+  std::vector<RtNode> nodes_;
+  std::vector<std::unique_ptr<LeafNode>> leaves_;
+  std::vector<Slot> slots_;
+  std::vector<double> learn_;
+  std::vector<NodeContext> contexts_;
+  Blackboard blackboard_;
+
+  NodeStatus status_ = NodeStatus::kIdle;
+  bool fatal_ = false;         // a fatal error happened: ticks stop
+  bool pending_fail_ = false;  // the leaf being ticked read an unset entry
+  int32_t current_ = 0;        // the node being ticked (for exception reports)
+  Status error_;
+  Status init_error_;          // a NodeInit misuse during Build()
+};
+
+}  // namespace btrl::bt::internal

@@ -1,0 +1,58 @@
+#include "core/bt/tree.h"
+
+#include <exception>
+#include <fstream>
+#include <sstream>
+
+#include "core/bt/internal/compiled_tree.h"
+#include "core/bt/internal/executor.h"
+#include "core/bt/internal/tree_compiler.h"
+
+namespace btrl::bt {
+
+Tree::Tree(std::unique_ptr<const internal::CompiledTree> compiled)
+    : compiled_(std::move(compiled)) {}
+
+Tree::~Tree() = default;
+
+StatusOr<std::shared_ptr<const Tree>> Tree::FromFile(const std::string& path, const Factory& f) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return NotFoundError("cannot open behavior tree file " + path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) return DataLossError("cannot read behavior tree file " + path);
+  return FromText(text.str(), f, path);
+}
+
+StatusOr<std::shared_ptr<const Tree>> Tree::FromText(std::string_view xml, const Factory& f,
+                                                     std::string source_name) {
+  try {
+    internal::TreeCompiler compiler(f, std::move(source_name));
+    BTRL_ASSIGN_OR_RETURN(std::unique_ptr<internal::CompiledTree> compiled,
+                          compiler.Compile(xml));
+    return std::shared_ptr<const Tree>(new Tree(std::move(compiled)));
+  } catch (const std::bad_alloc&) {
+    return InternalError("out of memory while loading a behavior tree");
+  } catch (const std::exception& e) {
+    return InternalError(std::string("behavior tree loading failed: ") + e.what());
+  }
+}
+
+const ParameterSpace& Tree::parameter_space() const { return compiled_->space; }
+const std::string& Tree::source_name() const { return compiled_->source; }
+const std::string& Tree::main_tree_id() const { return compiled_->main_tree; }
+int Tree::node_count() const { return static_cast<int>(compiled_->nodes.size()); }
+
+StatusOr<std::unique_ptr<TreeInstance>> Tree::Instantiate(const InstanceOptions& opts) const {
+  try {
+    BTRL_ASSIGN_OR_RETURN(std::unique_ptr<internal::Executor> executor,
+                          internal::Executor::Create(shared_from_this(), opts));
+    return std::unique_ptr<TreeInstance>(new TreeInstance(std::move(executor)));
+  } catch (const std::bad_weak_ptr&) {
+    return FailedPreconditionError("Tree::Instantiate needs a Tree owned by a std::shared_ptr");
+  } catch (const std::exception& e) {
+    return InternalError(std::string("behavior tree instantiation failed: ") + e.what());
+  }
+}
+
+}  // namespace btrl::bt
