@@ -1,13 +1,17 @@
-# btrl_test(NAME name SOURCES a.cc ... LIBS lib ... [LABELS unit|heavy|fuzz ...] [TIMEOUT s])
+# btrl_test(NAME name SOURCES a.cc ... LIBS lib ... [LABELS unit|heavy|fuzz ...] [TIMEOUT s]
+#           [OWN_MAIN])
 # Adds one GoogleTest executable registered with ctest as a single test (so labels and timeouts
-# apply to the whole binary). Default label: unit.
+# apply to the whole binary). Default label: unit. OWN_MAIN: the sources define main().
 function(btrl_test)
-  cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "OWN_MAIN" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   if(NOT BTRL_BUILD_TESTS)
     return()
   endif()
   add_executable(${T_NAME} ${T_SOURCES})
-  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
+  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock)
+  if(NOT T_OWN_MAIN)
+    target_link_libraries(${T_NAME} PRIVATE GTest::gtest_main)
+  endif()
   if(NOT T_LABELS)
     set(T_LABELS unit)
   endif()

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/common/logging.h"
+#include "core/rl/kernels.h"
 
 namespace btrl::rl {
 
@@ -11,18 +12,16 @@ Adam::Adam(at::Tensor params, at::Tensor grads, AdamOptions options)
   BTRL_CHECK_EQ(params_.numel(), grads_.numel());
   m_ = at::zeros_like(params_);
   v_ = at::zeros_like(params_);
-  denom_ = at::empty_like(params_);
 }
 
 void Adam::Step() {
   ++step_;
   const double bc1 = 1.0 - std::pow(options_.beta1, static_cast<double>(step_));
   const double bc2 = 1.0 - std::pow(options_.beta2, static_cast<double>(step_));
-  m_.mul_(options_.beta1).add_(grads_, 1.0 - options_.beta1);
-  v_.mul_(options_.beta2).addcmul_(grads_, grads_, 1.0 - options_.beta2);
-  at::sqrt_out(denom_, v_);
-  denom_.div_(std::sqrt(bc2)).add_(options_.eps);
-  params_.addcdiv_(m_, denom_, -options_.lr / bc1);
+  kernels::AdamStep(params_.data_ptr<float>(), grads_.data_ptr<float>(), m_.data_ptr<float>(),
+                    v_.data_ptr<float>(), params_.numel(), static_cast<float>(options_.beta1),
+                    static_cast<float>(options_.beta2), static_cast<float>(options_.lr / bc1),
+                    static_cast<float>(std::sqrt(bc2)), static_cast<float>(options_.eps));
 }
 
 void ScalarAdam::Step(float* param, float grad) {

@@ -34,7 +34,7 @@ class Adam {
   void set_step_count(int64_t s) { step_ = s; }
 
  private:
-  at::Tensor params_, grads_, m_, v_, denom_;
+  at::Tensor params_, grads_, m_, v_;
   AdamOptions options_;
   int64_t step_ = 0;
 };

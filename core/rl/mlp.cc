@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/common/logging.h"
+#include "core/rl/kernels.h"
 
 namespace btrl::rl {
 namespace {
@@ -12,13 +13,6 @@ at::Tensor& EnsureBuffer(at::Tensor& t, int64_t rows, int64_t cols) {
   return t;
 }
 
-// g *= (h > 0): the ReLU derivative expressed through its output.
-void ReluBackwardInPlace(at::Tensor& g, const at::Tensor& h) {
-  float* gp = g.data_ptr<float>();
-  const float* hp = h.data_ptr<float>();
-  const int64_t n = g.numel();
-  for (int64_t i = 0; i < n; ++i) gp[i] = hp[i] > 0.0f ? gp[i] : 0.0f;
-}
 
 }  // namespace
 
@@ -86,8 +80,9 @@ void Mlp::Forward(const at::Tensor& x, MlpTape* tape) const {
   for (int64_t l = 0; l < num_layers(); ++l) {
     at::Tensor& out = l + 1 < num_layers() ? tape->hidden[l] : tape->output;
     EnsureBuffer(out, batch, sizes_[l + 1]);
-    at::addmm_out(out, b_[l], *h, w_[l]);
-    if (l + 1 < num_layers()) out.relu_();
+    at::mm_out(out, *h, w_[l]);
+    kernels::AddBias(out.data_ptr<float>(), b_[l].data_ptr<float>(), batch, sizes_[l + 1],
+                     /*relu=*/l + 1 < num_layers());
     h = &out;
   }
 }
@@ -104,12 +99,12 @@ void Mlp::Backward(MlpTape* tape, const at::Tensor& d_out, WeightGrads weight_gr
     const at::Tensor& layer_in = l == 0 ? tape->input : tape->hidden[l - 1];
     if (weight_grads == WeightGrads::kWrite) {
       at::mm_out(gw_[l], layer_in.t(), *g);  // dW = X^T G
-      at::sum_out(gb_[l], *g, {0});          // db = 1^T G
+      kernels::ColumnSums(g->data_ptr<float>(), batch, sizes_[l + 1], gb_[l].data_ptr<float>());
     }
     if (l > 0) {
       at::Tensor& gi = EnsureBuffer(tape->scratch[l - 1], batch, sizes_[l]);
       at::mm_out(gi, *g, w_[l].t());  // G W^T
-      ReluBackwardInPlace(gi, tape->hidden[l - 1]);
+      kernels::ReluBackward(gi.data_ptr<float>(), tape->hidden[l - 1].data_ptr<float>(), gi.numel());
       g = &gi;
     } else if (d_input != nullptr) {
       const at::Tensor w_rows = w_[0].narrow(0, input_begin, input_end - input_begin);

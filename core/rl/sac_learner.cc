@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/common/logging.h"
+#include "core/rl/kernels.h"
 #include "core/rl/squashed_gaussian.h"
 
 namespace btrl::rl {
@@ -253,7 +254,8 @@ StatusOr<SacUpdateStats> SacLearner::Update(const SacBatch& batch, Rng& rng) {
   // 6. Targets.
   ++num_updates_;
   if (num_updates_ % options_.target_update_interval == 0) {
-    target_params_.mul_(1.0 - options_.tau).add_(critic_params_, options_.tau);
+    kernels::Polyak(target_params_.data_ptr<float>(), critic_params_.data_ptr<float>(),
+                    target_params_.numel(), static_cast<float>(options_.tau));
   }
   if (!std::isfinite(log_ent_coef_)) {
     return InternalError("non-finite entropy coefficient at gradient step " + std::to_string(num_updates_));

@@ -1,5 +1,6 @@
-#include "core/rl/torch_threads.h"
+#include "core/rl/math_setup.h"
 
+#include <ATen/Context.h>
 #include <ATen/Parallel.h>
 #include <dlfcn.h>
 
@@ -7,7 +8,7 @@
 
 namespace btrl::rl {
 
-void UseSingleThreadedMath() {
+void ConfigureLearnerMath() {
   // Child processes (and OpenBLAS if it initialises after us) read these.
   setenv("OPENBLAS_NUM_THREADS", "1", 0);
   setenv("OMP_NUM_THREADS", "1", 0);
@@ -16,6 +17,7 @@ void UseSingleThreadedMath() {
   // symbol is looked up at run time so the build does not depend on which BLAS is installed.
   using SetThreads = void (*)(int);
   if (auto fn = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) fn(1);
+  at::globalContext().setFlushDenormal(true);
 }
 
 }  // namespace btrl::rl
