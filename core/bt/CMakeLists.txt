@@ -23,3 +23,17 @@ set(BTRL_BT_SOURCES
 add_library(btrl_bt ${BTRL_BT_SOURCES})
 target_include_directories(btrl_bt PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(btrl_bt PUBLIC btrl_common PRIVATE tinyxml2::tinyxml2)
+
+if(BTRL_BUILD_TESTS)
+  # Test doubles shared by the bt tests (scripted leaves, task-node stand-ins).
+  add_library(btrl_bt_testing testing/fake_nodes.cc)
+  target_link_libraries(btrl_bt_testing PUBLIC btrl_bt)
+
+  btrl_test(NAME bt_test
+    SOURCES
+      control_nodes_test.cc
+      decorator_nodes_test.cc
+      tree_compiler_test.cc
+    LIBS btrl_bt_testing btrl_bt
+    LABELS unit)
+endif()

@@ -31,6 +31,10 @@ const char* CategoryName(NodeCategory category) {
   return "?";
 }
 
+std::string CategoryWithArticle(NodeCategory category) {
+  return std::string(category == NodeCategory::kAction ? "an " : "a ") + CategoryName(category);
+}
+
 const std::vector<BuiltinNode>& Builtins() {
   static const std::vector<BuiltinNode> kBuiltins = {
       {"AlwaysSuccess", NodeKind::kAlwaysSuccess, {}},

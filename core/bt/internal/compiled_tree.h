@@ -50,6 +50,8 @@ enum class NodeCategory : uint8_t { kCondition, kAction, kControl, kDecorator };
 NodeCategory CategoryOf(NodeKind kind);
 // "Condition", "Action", "Control", "Decorator" (the TreeNodesModel / generic tag names).
 const char* CategoryName(NodeCategory category);
+// "a Condition", "an Action", "a Control", "a Decorator".
+std::string CategoryWithArticle(NodeCategory category);
 
 struct PortBinding {
   enum class Kind : uint8_t { kUnconnected, kLiteral, kLearnable, kBlackboard };

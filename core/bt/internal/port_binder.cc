@@ -254,9 +254,9 @@ Status PortBinder::BindLearnable(CompiledNode* node, size_t port, std::string_vi
   const std::string user = "port '" + p.name() + "' of " + node->id;
   if (node->manifest == nullptr || CategoryOf(node->kind) != NodeCategory::kAction) {
     return Error(node->line, "learn() on " + user + ": learnable parameters are only allowed on "
-                                 "Action Nodes, and " + node->id + " is a " +
-                                 CategoryName(CategoryOf(node->kind)) +
-                                 (node->manifest == nullptr ? " built-in" : " Node"));
+                                 "Action Nodes, and " + node->id + " is " +
+                                 CategoryWithArticle(CategoryOf(node->kind)) + " node" +
+                                 (node->manifest == nullptr ? " (built-in)" : ""));
   }
   if (p.direction() != PortDirection::kInput || p.type() != PortType::kDouble) {
     return Error(node->line, "learn() on " + user + ": needs a double input port, but it is " +

@@ -48,6 +48,15 @@ NodeKind KindOfLeaf(LeafKind kind) {
   return NodeKind::kSyncAction;
 }
 
+// tinyxml2 (>= 9) already rejects duplicated attributes as malformed XML.
+std::vector<XmlAttr> ReadAttributes(const XMLElement* e) {
+  std::vector<XmlAttr> out;
+  for (const tinyxml2::XMLAttribute* a = e->FirstAttribute(); a != nullptr; a = a->Next()) {
+    out.push_back(XmlAttr{a->Name(), a->Value()});
+  }
+  return out;
+}
+
 std::string Join(const std::vector<std::string>& ids, const char* separator) {
   std::string s;
   for (const std::string& id : ids) s += (s.empty() ? "" : separator) + id;
@@ -148,22 +157,6 @@ Status TreeCompiler::ExpandTree(const std::string& id) {
   return Status::Ok();
 }
 
-Status TreeCompiler::ReadAttributes(const XMLElement* e, std::vector<XmlAttr>* out) const {
-  out->clear();
-  // tinyxml2 keeps duplicated attributes; XML forbids them and they would make the tree ambiguous.
-  for (const tinyxml2::XMLAttribute* a = e->FirstAttribute(); a != nullptr; a = a->Next()) {
-    const std::string_view name = a->Name();
-    for (const XmlAttr& seen : *out) {
-      if (seen.name == name) {
-        return Error(a->GetLineNum(), "attribute '" + std::string(name) + "' appears twice in <" +
-                                          e->Name() + ">");
-      }
-    }
-    out->push_back(XmlAttr{name, a->Value()});
-  }
-  return Status::Ok();
-}
-
 StatusOr<int32_t> TreeCompiler::Expand(const XMLElement* e, int scope, std::string path,
                                        int depth) {
   const int line = e->GetLineNum();
@@ -175,8 +168,7 @@ StatusOr<int32_t> TreeCompiler::Expand(const XMLElement* e, int scope, std::stri
     return Error(line, "the tree has more than " + std::to_string(kMaxNodes) +
                            " nodes after SubTree expansion");
   }
-  std::vector<XmlAttr> attrs;
-  BTRL_RETURN_IF_ERROR(ReadAttributes(e, &attrs));
+  const std::vector<XmlAttr> attrs = ReadAttributes(e);
   const std::string_view tag = e->Name();
   if (tag == "SubTree") return ExpandSubTree(e, attrs, scope, std::move(path), depth);
 
@@ -203,7 +195,7 @@ StatusOr<int32_t> TreeCompiler::Expand(const XMLElement* e, int scope, std::stri
   const NodeCategory category = CategoryOf(kind);
   if (generic && tag != CategoryName(category)) {
     return Error(line, "<" + std::string(tag) + " ID=\"" + std::string(id) + "\">: " +
-                           std::string(id) + " is a " + CategoryName(category) + " node");
+                           std::string(id) + " is " + CategoryWithArticle(category) + " node");
   }
   const int children = ChildCount(e);
   const std::string id_str(id);
@@ -286,7 +278,7 @@ StatusOr<int32_t> TreeCompiler::ExpandSubTree(const XMLElement* e,
   }
   if (std::find(subtree_stack_.begin(), subtree_stack_.end(), id) != subtree_stack_.end()) {
     return Error(line, "SubTree cycle: " + Join(subtree_stack_, " -> ") + " -> " + id +
-                           " (a tree includes itself)");
+                           " (a tree may not include itself, directly or indirectly)");
   }
   bool autoremap = false;
   for (const XmlAttr& a : attrs) {

@@ -43,7 +43,6 @@ class TreeCompiler {
   StatusOr<int32_t> ExpandSubTree(const tinyxml2::XMLElement* e, const std::vector<XmlAttr>& attrs,
                                   int scope, std::string path, int depth);
   Status ExpandChildren(const tinyxml2::XMLElement* e, int32_t node, int scope, int depth);
-  Status ReadAttributes(const tinyxml2::XMLElement* e, std::vector<XmlAttr>* out) const;
   Status CheckLiteralArgs(const CompiledNode& node, int num_children) const;
   Status Error(int line, const std::string& message) const;
 
