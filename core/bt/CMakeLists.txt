@@ -31,8 +31,12 @@ if(BTRL_BUILD_TESTS)
 
   btrl_test(NAME bt_test
     SOURCES
+      blackboard_test.cc
       control_nodes_test.cc
       decorator_nodes_test.cc
+      factory_test.cc
+      hooks_test.cc
+      port_test.cc
       tree_compiler_test.cc
     LIBS btrl_bt_testing btrl_bt
     LABELS unit)

@@ -216,7 +216,9 @@ NodeStatus Executor::Tick(int32_t i) {
     case NodeKind::kSubTree: s = TickSubTree(n); break;
     default: s = NodeStatus::kFailure; break;
   }
-  n.status = s;
+  // After a fatal error, keep the RUNNING marks control nodes set on entry, so that the halt that
+  // follows reaches every running descendant.
+  if (!fatal_) [[likely]] n.status = s;
   return s;
 }
 
