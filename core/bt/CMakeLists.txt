@@ -34,10 +34,13 @@ if(BTRL_BUILD_TESTS)
       blackboard_test.cc
       control_nodes_test.cc
       decorator_nodes_test.cc
+      deploy_trees_test.cc
       factory_test.cc
       hooks_test.cc
       port_test.cc
       tree_compiler_test.cc
     LIBS btrl_bt_testing btrl_bt
     LABELS unit)
+  # Where deploy/trees is when the test runs outside ctest (ctest sets BTRL_SOURCE_DIR).
+  target_compile_definitions(bt_test PRIVATE BTRL_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}")
 endif()
