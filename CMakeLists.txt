@@ -15,7 +15,7 @@ endif()
 # RelWithDebInfo defaults to -O2; the engine and rollouts are hot loops, so use -O3 everywhere.
 set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O3 -g -DNDEBUG")
 
-add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initializers)
 if(BTRL_WERROR)
   add_compile_options(-Werror)
 endif()

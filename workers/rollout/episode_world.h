@@ -1,0 +1,46 @@
+// EpisodeWorld: what a rollout needs from the world one episode runs in (a simulation, a robot).
+// It is the bt::Host the task's leaf nodes act on, plus what the learner observes: the episodic
+// context c, the robot state x, the rewards earned and how the episode ended.
+//
+// Rewards are unscaled task rewards; they accrue as the nodes act (e.g. per way-point) and are
+// collected with TakeReward(), so a caller can attribute them to the action that was running.
+//
+// Thread safety: none; one episode, one thread.
+#pragma once
+
+#include <span>
+
+#include "core/bt/host.h"
+#include "core/bt/node_status.h"
+#include "core/common/clock.h"
+#include "core/common/status.h"
+#include "core/tasks/context.h"
+#include "core/tasks/outcome.h"
+
+namespace btrl::rollout {
+
+class EpisodeWorld : public bt::Host {
+ public:
+  // Starts a new episode in context c. An invalid context is an error naming the dimension and
+  // leaves the world unchanged.
+  virtual Status Reset(const tasks::Context& c) = 0;
+  // The context this episode runs in.
+  virtual const tasks::Context& context() const = 0;
+  // Size and value of the state x the upper-level policy observes (obstacle2d: [x, z]).
+  virtual int state_dim() const = 0;
+  virtual void State(std::span<float> x) const = 0;
+  // Reward accrued since the last call (0 if none).
+  virtual double TakeReward() = 0;
+  // Called after every tick of the tree (advance the clock, step physics).
+  virtual void AfterTick() = 0;
+  // Called once when the root returned kSuccess or kFailure: fixes the outcome and adds any
+  // completion reward (collected by the next TakeReward()).
+  virtual void Finish(bt::NodeStatus root) = 0;
+  virtual tasks::Outcome outcome() const = 0;
+  // The episode's clock (simulated time in simulation, wall time on a robot).
+  virtual const Clock& clock() const = 0;
+  // Motion steps executed so far (obstacle2d: way-points).
+  virtual int steps() const = 0;
+};
+
+}  // namespace btrl::rollout

@@ -1,0 +1,123 @@
+#include "workers/rollout/upper_level.h"
+
+#include <cmath>
+#include <string>
+
+#include "core/common/logging.h"
+
+namespace btrl::rollout {
+
+StepBasedSource::StepBasedSource(const bt::ParameterSpace& space, int context_dim, int state_dim)
+    : space_(space),
+      context_dim_(context_dim),
+      state_dim_(state_dim),
+      obs_dim_(ObsDim(context_dim, state_dim)),
+      action_(space.max_components()) {}
+
+void StepBasedSource::BeginEpisode(EpisodeWorld* world, Policy* policy) {
+  BTRL_CHECK_EQ(static_cast<int>(world->context().size()), context_dim_);
+  BTRL_CHECK_EQ(world->state_dim(), state_dim_);
+  world_ = world;
+  policy_ = policy;
+  transitions_.clear();
+}
+
+void StepBasedSource::Observe(int an_index, std::vector<float>* obs) const {
+  obs->resize(obs_dim_);
+  const tasks::Context& c = world_->context();
+  for (int k = 0; k < context_dim_; ++k) (*obs)[k] = static_cast<float>(c[k]);
+  (*obs)[context_dim_] = static_cast<float>(an_index);
+  world_->State(std::span<float>(obs->data() + context_dim_ + 1, state_dim_));
+}
+
+Status StepBasedSource::SelectParameters(const bt::ParameterizedAction& an, std::span<double> theta) {
+  BTRL_CHECK(world_ != nullptr) << "StepBasedSource used outside BeginEpisode/EndEpisode";
+  std::vector<float> obs;
+  Observe(an.index, &obs);
+  const double reward = world_->TakeReward();
+  if (!transitions_.empty()) {  // the previous parameterized AN's transition ends here
+    Transition& prev = transitions_.back();
+    prev.reward += reward;
+    prev.next_obs = obs;
+    prev.terminal = false;
+  }
+  Status s = policy_->Act(obs, action_);
+  if (!s.ok()) return s.WithContext("upper-level policy at AN " + std::to_string(an.index));
+  Transition t;
+  t.obs = std::move(obs);
+  t.action = action_;
+  t.an_index = an.index;
+  transitions_.push_back(std::move(t));
+  for (size_t j = 0; j < theta.size(); ++j) {
+    const bt::ParamComponent& pc = an.components[j];
+    theta[j] = Unscale(action_[j], pc.lo, pc.hi);
+  }
+  return Status::Ok();
+}
+
+void StepBasedSource::EndEpisode() {
+  BTRL_CHECK(world_ != nullptr);
+  const double reward = world_->TakeReward();
+  if (!transitions_.empty()) {
+    Transition& last = transitions_.back();
+    last.reward += reward;
+    Observe(0, &last.next_obs);  // a_{t+1} = none
+    last.terminal = true;
+  }
+  world_ = nullptr;
+  policy_ = nullptr;
+}
+
+EpisodeBasedSource::EpisodeBasedSource(const bt::ParameterSpace& space, int context_dim)
+    : space_(space), context_dim_(context_dim) {}
+
+void EpisodeBasedSource::BeginEpisode(EpisodeWorld* world, Policy* policy) {
+  world_ = world;
+  policy_ = policy;
+  transitions_.clear();
+}
+
+Status EpisodeBasedSource::SelectParameters(const bt::ParameterizedAction& an, std::span<double> theta) {
+  BTRL_CHECK(world_ != nullptr) << "EpisodeBasedSource used outside BeginEpisode/EndEpisode";
+  if (transitions_.empty()) {
+    Transition t;
+    const tasks::Context& c = world_->context();
+    t.obs.assign(c.begin(), c.end());
+    t.action.resize(space_.total_components());
+    Status s = policy_->Act(t.obs, t.action);
+    if (!s.ok()) return s.WithContext("episode-based upper-level policy");
+    transitions_.push_back(std::move(t));
+  }
+  const Transition& t = transitions_.front();
+  const int off = space_.offset(an.index);
+  for (size_t j = 0; j < theta.size(); ++j) {
+    const bt::ParamComponent& pc = an.components[j];
+    theta[j] = Unscale(t.action[off + j], pc.lo, pc.hi);
+  }
+  return Status::Ok();
+}
+
+void EpisodeBasedSource::EndEpisode() {
+  BTRL_CHECK(world_ != nullptr);
+  if (!transitions_.empty()) {
+    Transition& t = transitions_.front();
+    t.reward = world_->TakeReward();  // the caller must not have collected rewards meanwhile
+    t.next_obs = t.obs;
+    t.terminal = true;
+  }
+  world_ = nullptr;
+  policy_ = nullptr;
+}
+
+FixedThetaSource::FixedThetaSource(const bt::ParameterSpace& space, std::vector<double> theta)
+    : space_(space), theta_(std::move(theta)) {
+  BTRL_CHECK_EQ(static_cast<int>(theta_.size()), space_.total_components());
+}
+
+Status FixedThetaSource::SelectParameters(const bt::ParameterizedAction& an, std::span<double> theta) {
+  const int off = space_.offset(an.index);
+  for (size_t j = 0; j < theta.size(); ++j) theta[j] = theta_[off + j];
+  return Status::Ok();
+}
+
+}  // namespace btrl::rollout

@@ -1,0 +1,21 @@
+# btrl_sim: simulated worlds (Bullet) and their BT nodes, and the task registry.
+find_package(PkgConfig REQUIRED)
+# Double-precision Bullet: distances near the 0.01 m contact threshold must not depend on float
+# rounding.
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+
+include(${PROJECT_SOURCE_DIR}/cmake/embed_trees.cmake)
+btrl_embed_trees(OUT ${CMAKE_CURRENT_BINARY_DIR}/builtin_trees.cc DIR ${PROJECT_SOURCE_DIR}/deploy/trees)
+
+add_library(btrl_sim
+  obstacle_scene.cc
+  obstacle2d_world.cc
+  obstacle2d_nodes.cc
+  flat_obstacle2d_env.cc
+  task.cc
+  ${CMAKE_CURRENT_BINARY_DIR}/builtin_trees.cc)
+target_link_libraries(btrl_sim PUBLIC btrl_rollout btrl_bt btrl_tasks btrl_common PRIVATE PkgConfig::BULLET)
+
+btrl_test(NAME sim_test
+  SOURCES obstacle_scene_test.cc obstacle2d_episode_test.cc flat_obstacle2d_env_test.cc
+  LIBS btrl_sim)

@@ -1,0 +1,40 @@
+// FlatObstacle2dEnv: the flat SAC baseline's environment (SPEC.md §2.2) — no BT: each action
+// [dx, dz] in [-0.05, 0.05]^2 is one straight move executed as way-points 0.01 apart, with the same
+// per-way-point rewards as obstacle2d. The episode succeeds when a way-point comes within 0.02 of
+// G (then w_s * r_s is paid), ends on a collision, and is truncated (a time limit: bootstrapped,
+// not terminal) when the 200-way-point budget is spent.
+//
+// Observation: [h_o, w_o, x_o, x, z]. Thread safety: none.
+#pragma once
+
+#include <span>
+
+#include "workers/sim/obstacle2d_world.h"
+
+namespace btrl::sim {
+
+struct FlatStep {
+  double reward = 0;       // unscaled
+  bool terminal = false;   // success or collision: no bootstrap
+  bool truncated = false;  // way-point budget spent: bootstrap
+  bool done() const { return terminal || truncated; }
+};
+
+class FlatObstacle2dEnv {
+ public:
+  static constexpr int kObsDim = 5;
+  static constexpr int kActionDim = 2;
+
+  Status Reset(const tasks::Context& c);
+  void Observe(std::span<float> obs) const;
+  // action in [-1, 1]^2 (rescaled to +-0.05 m); must not be called after done().
+  FlatStep Step(std::span<const float> action);
+
+  Obstacle2dWorld& world() { return world_; }
+  tasks::Outcome outcome() const { return world_.outcome(); }
+
+ private:
+  Obstacle2dWorld world_;
+};
+
+}  // namespace btrl::sim

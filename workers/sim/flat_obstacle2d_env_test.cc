@@ -1,0 +1,57 @@
+#include "workers/sim/flat_obstacle2d_env.h"
+
+#include <gtest/gtest.h>
+
+namespace btrl::sim {
+namespace {
+
+namespace o2d = tasks::obstacle2d;
+
+TEST(FlatObstacle2dEnvTest, FullRightActionsCollideWithTheObstacle) {
+  FlatObstacle2dEnv env;
+  ASSERT_TRUE(env.Reset({0.2, 0.1, 0.4}).ok());
+  const float right[2] = {1.0f, 0.0f};
+  FlatStep s;
+  int n = 0;
+  do {
+    s = env.Step(right);
+    ++n;
+  } while (!s.done());
+  EXPECT_TRUE(s.terminal);
+  EXPECT_EQ(env.outcome(), tasks::Outcome::kCollision);
+  EXPECT_EQ(n, 8);  // 5 way-points per step: x = 0.40 is the 40th
+  EXPECT_EQ(env.world().steps(), 40);
+}
+
+TEST(FlatObstacle2dEnvTest, ReachingTheGoalToleranceSucceedsWithTheCompletionReward) {
+  FlatObstacle2dEnv env;
+  ASSERT_TRUE(env.Reset({0.05, 0.05, 0.2}).ok());
+  // Climb over the low obstacle, go right, come down near G.
+  const float up[2] = {0.0f, 1.0f}, right[2] = {1.0f, 0.0f}, down[2] = {0.0f, -1.0f};
+  for (int i = 0; i < 2; ++i) ASSERT_FALSE(env.Step(up).done());
+  for (int i = 0; i < 20; ++i) ASSERT_FALSE(env.Step(right).done());
+  FlatStep s = env.Step(down);
+  ASSERT_FALSE(s.done());  // z = 0.10: 0.05 away from G
+  const float down_part[2] = {0.0f, -0.9f};  // 0.045 in 5 way-points of 0.009
+  s = env.Step(down_part);  // z = 0.091, 0.082, 0.073, 0.064: inside 0.02 at the fourth
+  EXPECT_TRUE(s.terminal);
+  EXPECT_EQ(env.outcome(), tasks::Outcome::kSuccess);
+  const int steps = env.world().steps();
+  EXPECT_EQ(steps, 10 + 100 + 5 + 4);
+  EXPECT_GT(s.reward, 30.0 * (200 - steps));
+}
+
+TEST(FlatObstacle2dEnvTest, TheWayPointBudgetTruncatesWithoutTerminating) {
+  FlatObstacle2dEnv env;
+  ASSERT_TRUE(env.Reset({0.05, 0.05, 0.6}).ok());
+  const float up[2] = {0.0f, 1.0f}, down[2] = {0.0f, -1.0f};
+  FlatStep s;
+  for (int i = 0; i < 100 && !s.done(); ++i) s = env.Step(i % 4 < 2 ? up : down);
+  EXPECT_TRUE(s.truncated);
+  EXPECT_FALSE(s.terminal);
+  EXPECT_EQ(env.world().steps(), 200);
+  EXPECT_EQ(env.outcome(), tasks::Outcome::kTimeout);
+}
+
+}  // namespace
+}  // namespace btrl::sim
