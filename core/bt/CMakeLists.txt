@@ -43,4 +43,21 @@ if(BTRL_BUILD_TESTS)
     LABELS unit)
   # Where deploy/trees is when the test runs outside ctest (ctest sets BTRL_SOURCE_DIR).
   target_compile_definitions(bt_test PRIVATE BTRL_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}")
+
+  # The parser fuzz test compiles the engine a second time, with ASan and UBSan.
+  list(TRANSFORM BTRL_BT_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+  btrl_test(NAME bt_fuzz_test
+    SOURCES xml_fuzz_test.cc testing/fake_nodes.cc ${BTRL_BT_SOURCES}
+    LIBS btrl_common tinyxml2::tinyxml2
+    LABELS fuzz
+    TIMEOUT 120)
+  if(TARGET bt_fuzz_test)
+    set(BTRL_SANITIZE -fsanitize=address,undefined -fno-sanitize-recover=all
+        -fno-omit-frame-pointer)
+    # GCC 12 reports false -Wmaybe-uninitialized inside std::variant under the sanitizers.
+    target_compile_options(bt_fuzz_test PRIVATE ${BTRL_SANITIZE} -Wno-maybe-uninitialized)
+    target_link_options(bt_fuzz_test PRIVATE ${BTRL_SANITIZE})
+    target_compile_definitions(bt_fuzz_test PRIVATE
+      BTRL_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}")
+  endif()
 endif()
