@@ -24,6 +24,10 @@ add_library(btrl_bt ${BTRL_BT_SOURCES})
 target_include_directories(btrl_bt PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(btrl_bt PUBLIC btrl_common PRIVATE tinyxml2::tinyxml2)
 
+# Throughput benchmark (not a test): `taskset -c 0 bt_bench`.
+add_executable(bt_bench bt_bench.cc)
+target_link_libraries(bt_bench PRIVATE btrl_bt)
+
 if(BTRL_BUILD_TESTS)
   # Test doubles shared by the bt tests (scripted leaves, task-node stand-ins).
   add_library(btrl_bt_testing testing/fake_nodes.cc)
@@ -38,6 +42,7 @@ if(BTRL_BUILD_TESTS)
       factory_test.cc
       hooks_test.cc
       port_test.cc
+      tick_allocation_test.cc
       tree_compiler_test.cc
     LIBS btrl_bt_testing btrl_bt
     LABELS unit)

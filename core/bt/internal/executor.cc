@@ -293,21 +293,24 @@ bool Executor::StartAction(int32_t i) {
   const std::span<double> theta = Theta(i);
   if (d.an_index > 0) {
     const ParameterizedAction& an = ct_.space.actions()[d.an_index - 1];
-    const std::string who = Describe(i) + ": parameterized action " + std::to_string(an.index);
+    // Built only on failure: the tick path does not allocate.
+    const auto who = [&] {
+      return Describe(i) + ": parameterized action " + std::to_string(an.index);
+    };
     if (params_ == nullptr) {
-      Fail(FailedPreconditionError(who + " started, but the instance has no ParameterSource"));
+      Fail(FailedPreconditionError(who() + " started, but the instance has no ParameterSource"));
       return false;
     }
     std::fill(theta.begin(), theta.end(), std::numeric_limits<double>::quiet_NaN());
     const Status s = params_->SelectParameters(an, theta);
     if (!s.ok()) {
-      Fail(Status(s.code(), who + ": the parameter source failed: " + s.message()));
+      Fail(Status(s.code(), who() + ": the parameter source failed: " + s.message()));
       return false;
     }
     for (size_t k = 0; k < theta.size(); ++k) {
       const ParamComponent& c = an.components[k];
       if (!std::isfinite(theta[k])) {
-        Fail(InvalidArgumentError(who + ": component " + std::to_string(k) + " '" + c.name +
+        Fail(InvalidArgumentError(who() + ": component " + std::to_string(k) + " '" + c.name +
                                   "' is " + (std::isnan(theta[k]) ? "NaN" : "infinite")));
         return false;
       }
