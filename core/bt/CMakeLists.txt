@@ -44,6 +44,7 @@ if(BTRL_BUILD_TESTS)
       port_test.cc
       tick_allocation_test.cc
       tree_compiler_test.cc
+      tree_instance_test.cc
     LIBS btrl_bt_testing btrl_bt
     LABELS unit)
   # Where deploy/trees is when the test runs outside ctest (ctest sets BTRL_SOURCE_DIR).
