@@ -5,16 +5,17 @@
 
 namespace btrl::bt::internal {
 
-// Ticks children in order from the one it stopped at; a SUCCESS moves on to the next child in the
-// same tick, RUNNING returns RUNNING (and the next tick resumes there), FAILURE resets all
-// children and fails. When all succeed, resets them and succeeds.
-NodeStatus Executor::TickSequence(RtNode& n) {
+// Sequence (stop_on == FAILURE) and Fallback (stop_on == SUCCESS). Ticks children in order from
+// the one it stopped at: a child that does not stop it moves on to the next child in the same
+// tick, RUNNING returns RUNNING (the next tick resumes there), `stop_on` resets all children and is
+// returned. When every child has passed, resets them and returns the opposite of `stop_on`.
+NodeStatus Executor::TickSequential(RtNode& n, NodeStatus stop_on) {
   n.status = NodeStatus::kRunning;
   while (n.idx < n.num_children) {
     const NodeStatus s = Tick(n.children[n.idx]);
     if (fatal_) [[unlikely]] return NodeStatus::kFailure;
     if (s == NodeStatus::kRunning) return s;
-    if (s == NodeStatus::kFailure) {
+    if (s == stop_on) {
       ResetChildren(n);
       n.idx = 0;
       return s;
@@ -23,7 +24,7 @@ NodeStatus Executor::TickSequence(RtNode& n) {
   }
   ResetChildren(n);
   n.idx = 0;
-  return NodeStatus::kSuccess;
+  return Opposite(stop_on);
 }
 
 // Like Sequence, but a FAILURE keeps its place (children from the failed one on are halted) so the
@@ -58,9 +59,11 @@ void Executor::HaltReactiveSiblings(const RtNode& n, int32_t running) {
   }
 }
 
-// Ticks every child from the first on every tick. A RUNNING child halts the others and returns
-// RUNNING; a FAILURE resets all children (halting the running one) and fails.
-NodeStatus Executor::TickReactiveSequence(RtNode& n) {
+// ReactiveSequence (stop_on == FAILURE) and ReactiveFallback (stop_on == SUCCESS). Ticks every
+// child from the first on every tick. A RUNNING child halts the others and returns RUNNING;
+// `stop_on` resets all children (halting the running one) and is returned; when every child has
+// passed, resets them and returns the opposite of `stop_on`.
+NodeStatus Executor::TickReactive(RtNode& n, NodeStatus stop_on) {
   n.status = NodeStatus::kRunning;
   for (int32_t k = 0; k < n.num_children; ++k) {
     const NodeStatus s = Tick(n.children[k]);
@@ -69,51 +72,13 @@ NodeStatus Executor::TickReactiveSequence(RtNode& n) {
       HaltReactiveSiblings(n, k);
       return s;
     }
-    if (s == NodeStatus::kFailure) {
+    if (s == stop_on) {
       ResetChildren(n);
       return s;
     }
   }
   ResetChildren(n);
-  return NodeStatus::kSuccess;
-}
-
-// The mirror of Sequence: a FAILURE moves on in the same tick, a SUCCESS resets and succeeds.
-NodeStatus Executor::TickFallback(RtNode& n) {
-  n.status = NodeStatus::kRunning;
-  while (n.idx < n.num_children) {
-    const NodeStatus s = Tick(n.children[n.idx]);
-    if (fatal_) [[unlikely]] return NodeStatus::kFailure;
-    if (s == NodeStatus::kRunning) return s;
-    if (s == NodeStatus::kSuccess) {
-      ResetChildren(n);
-      n.idx = 0;
-      return s;
-    }
-    ++n.idx;
-  }
-  ResetChildren(n);
-  n.idx = 0;
-  return NodeStatus::kFailure;
-}
-
-// The mirror of ReactiveSequence.
-NodeStatus Executor::TickReactiveFallback(RtNode& n) {
-  n.status = NodeStatus::kRunning;
-  for (int32_t k = 0; k < n.num_children; ++k) {
-    const NodeStatus s = Tick(n.children[k]);
-    if (fatal_) [[unlikely]] return NodeStatus::kFailure;
-    if (s == NodeStatus::kRunning) {
-      HaltReactiveSiblings(n, k);
-      return s;
-    }
-    if (s == NodeStatus::kSuccess) {
-      ResetChildren(n);
-      return s;
-    }
-  }
-  ResetChildren(n);
-  return NodeStatus::kFailure;
+  return Opposite(stop_on);
 }
 
 // Ticks every child that has not finished yet, each tick. Succeeds once success_count children

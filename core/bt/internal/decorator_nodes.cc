@@ -9,153 +9,104 @@ constexpr int64_t kMicrosPerMilli = 1000;
 
 }  // namespace
 
-// SUCCESS <-> FAILURE; RUNNING passes through. A finished child is reset.
-NodeStatus Executor::TickInverter(RtNode& n) {
+// Inverter (FAILURE, SUCCESS), ForceSuccess (SUCCESS, SUCCESS), ForceFailure (FAILURE, FAILURE) and
+// KeepRunningUntilFailure (RUNNING, FAILURE): RUNNING passes through; a finished child is reset
+// and its SUCCESS / FAILURE becomes `on_success` / `on_failure`.
+NodeStatus Executor::TickMapped(RtNode& n, NodeStatus on_success, NodeStatus on_failure) {
   n.status = NodeStatus::kRunning;
   const int32_t child = n.children[0];
   const NodeStatus s = Tick(child);
   if (s == NodeStatus::kRunning) return s;
   HaltChild(child);
-  return s == NodeStatus::kSuccess ? NodeStatus::kFailure : NodeStatus::kSuccess;
+  return s == NodeStatus::kSuccess ? on_success : on_failure;
 }
 
-// ForceSuccess / ForceFailure: RUNNING passes through, any result becomes `result`.
-NodeStatus Executor::TickForce(RtNode& n, NodeStatus result) {
-  n.status = NodeStatus::kRunning;
-  const int32_t child = n.children[0];
-  const NodeStatus s = Tick(child);
-  if (s == NodeStatus::kRunning) return s;
-  HaltChild(child);
-  return result;
-}
-
-// Re-runs a failing child up to num_attempts times (-1: forever) and succeeds on its first success.
-// As in BT.CPP v4, after a child that was idle fails within the tick, it returns RUNNING and
-// retries on the next tick, so a child that fails instantly cannot spin inside one tick.
-NodeStatus Executor::TickRetry(RtNode& n, int32_t i) {
-  int attempts = 0;
+// RetryUntilSuccessful (finish == SUCCESS: re-runs a failing child up to num_attempts times) and
+// Repeat (finish == FAILURE: re-runs a succeeding child num_cycles times); -1 loops forever. The
+// child returning `finish` ends the loop with that result; running out of runs returns the
+// opposite. As in BT.CPP v4, after a child that was idle completes within the tick, the loop
+// returns RUNNING and goes on at the next tick, so an instantaneous child cannot spin in one tick.
+NodeStatus Executor::TickLoop(RtNode& n, int32_t i, NodeStatus finish) {
+  int runs = 0;
   int unused = 0;
-  if (!ReadArgs(n, i, &attempts, &unused)) {
-    HaltChild(n.children[0]);
+  const int32_t child = n.children[0];
+  if (!ReadArgs(n, i, &runs, &unused)) {
+    HaltChild(child);
     n.idx = 0;
     return NodeStatus::kFailure;
   }
   n.status = NodeStatus::kRunning;
-  const int32_t child = n.children[0];
-  bool again = n.idx < attempts || attempts == -1;
+  bool again = n.idx < runs || runs == -1;
   while (again) {
     const NodeStatus prev = nodes_[child].status;
     const NodeStatus s = Tick(child);
     if (fatal_) [[unlikely]] return NodeStatus::kFailure;
     if (s == NodeStatus::kRunning) return s;
     HaltChild(child);
-    if (s == NodeStatus::kSuccess) {
+    if (s == finish) {
       n.idx = 0;
       return s;
     }
     ++n.idx;
-    again = n.idx < attempts || attempts == -1;
+    again = n.idx < runs || runs == -1;
     if (prev == NodeStatus::kIdle && again) return NodeStatus::kRunning;
   }
   n.idx = 0;
-  return NodeStatus::kFailure;
+  return Opposite(finish);
 }
 
-// Runs a succeeding child num_cycles times (-1: forever) and fails on its first failure; yields
-// after an instantaneous success like RetryUntilSuccessful.
-NodeStatus Executor::TickRepeat(RtNode& n, int32_t i) {
-  int cycles = 0;
+// Reads the duration argument of Timeout / Delay and starts the timer on the tick that finds the
+// node idle; returns the elapsed time in microseconds, or -1 (the node fails) when the argument is
+// unset or invalid.
+int64_t Executor::StartTimer(RtNode& n, int32_t i, int* msec) {
   int unused = 0;
-  if (!ReadArgs(n, i, &cycles, &unused)) {
+  if (!ReadArgs(n, i, msec, &unused)) {
     HaltChild(n.children[0]);
     n.idx = 0;
-    return NodeStatus::kFailure;
+    return -1;
+  }
+  const int64_t now = clock_->NowMicros();
+  if (n.idx == 0) {
+    n.idx = 1;
+    n.t0 = now;
   }
   n.status = NodeStatus::kRunning;
-  const int32_t child = n.children[0];
-  bool again = n.idx < cycles || cycles == -1;
-  while (again) {
-    const NodeStatus prev = nodes_[child].status;
-    const NodeStatus s = Tick(child);
-    if (fatal_) [[unlikely]] return NodeStatus::kFailure;
-    if (s == NodeStatus::kRunning) return s;
-    HaltChild(child);
-    if (s == NodeStatus::kFailure) {
-      n.idx = 0;
-      return s;
-    }
-    ++n.idx;
-    again = n.idx < cycles || cycles == -1;
-    if (prev == NodeStatus::kIdle && again) return NodeStatus::kRunning;
-  }
-  n.idx = 0;
-  return NodeStatus::kSuccess;
+  return now - n.t0;
 }
 
-// SUCCESS becomes RUNNING (the child restarts next tick); FAILURE fails.
-NodeStatus Executor::TickKeepRunningUntilFailure(RtNode& n) {
-  n.status = NodeStatus::kRunning;
+// Passes the child's result through; a finished child is reset and the timer stops.
+NodeStatus Executor::TickTimedChild(RtNode& n) {
   const int32_t child = n.children[0];
   const NodeStatus s = Tick(child);
-  if (s == NodeStatus::kRunning) return s;
-  HaltChild(child);
-  return s == NodeStatus::kSuccess ? NodeStatus::kRunning : NodeStatus::kFailure;
+  if (IsCompleted(s)) {
+    HaltChild(child);
+    n.idx = 0;
+  }
+  return s;
 }
 
 // Starts a timer on the tick that finds it idle. On a later tick at which msec have elapsed and the
 // child is still running, halts the child and fails without ticking it. msec == 0: no timeout.
 NodeStatus Executor::TickTimeout(RtNode& n, int32_t i) {
   int msec = 0;
-  int unused = 0;
-  const int32_t child = n.children[0];
-  if (!ReadArgs(n, i, &msec, &unused)) {
-    HaltChild(child);
+  const int64_t elapsed = StartTimer(n, i, &msec);
+  if (elapsed < 0) return NodeStatus::kFailure;
+  if (msec > 0 && elapsed >= msec * kMicrosPerMilli) {
+    HaltChild(n.children[0]);
     n.idx = 0;
     return NodeStatus::kFailure;
   }
-  const int64_t now = clock_->NowMicros();
-  if (n.idx == 0) {
-    n.idx = 1;
-    n.t0 = now;
-  }
-  n.status = NodeStatus::kRunning;
-  if (msec > 0 && now - n.t0 >= msec * kMicrosPerMilli) {
-    HaltChild(child);
-    n.idx = 0;
-    return NodeStatus::kFailure;
-  }
-  const NodeStatus s = Tick(child);
-  if (IsCompleted(s)) {
-    HaltChild(child);
-    n.idx = 0;
-  }
-  return s;
+  return TickTimedChild(n);
 }
 
 // Returns RUNNING until delay_msec have elapsed since the tick that found it idle, then ticks the
 // child (in that same tick) and passes its result through. delay_msec == 0 ticks the child at once.
 NodeStatus Executor::TickDelay(RtNode& n, int32_t i) {
   int msec = 0;
-  int unused = 0;
-  const int32_t child = n.children[0];
-  if (!ReadArgs(n, i, &msec, &unused)) {
-    HaltChild(child);
-    n.idx = 0;
-    return NodeStatus::kFailure;
-  }
-  const int64_t now = clock_->NowMicros();
-  if (n.idx == 0) {
-    n.idx = 1;
-    n.t0 = now;
-  }
-  n.status = NodeStatus::kRunning;
-  if (now - n.t0 < msec * kMicrosPerMilli) return NodeStatus::kRunning;
-  const NodeStatus s = Tick(child);
-  if (IsCompleted(s)) {
-    HaltChild(child);
-    n.idx = 0;
-  }
-  return s;
+  const int64_t elapsed = StartTimer(n, i, &msec);
+  if (elapsed < 0) return NodeStatus::kFailure;
+  if (elapsed < msec * kMicrosPerMilli) return NodeStatus::kRunning;
+  return TickTimedChild(n);
 }
 
 // The wrapper of an inlined SubTree: passes its child's result through, resetting it when done.

@@ -199,18 +199,24 @@ NodeStatus Executor::Tick(int32_t i) {
     case NodeKind::kStatefulAction: s = TickStatefulAction(n, i); break;
     case NodeKind::kAlwaysSuccess: s = TickConstant(i, NodeStatus::kSuccess); break;
     case NodeKind::kAlwaysFailure: s = TickConstant(i, NodeStatus::kFailure); break;
-    case NodeKind::kSequence: s = TickSequence(n); break;
+    case NodeKind::kSequence: s = TickSequential(n, NodeStatus::kFailure); break;
     case NodeKind::kSequenceWithMemory: s = TickSequenceWithMemory(n); break;
-    case NodeKind::kReactiveSequence: s = TickReactiveSequence(n); break;
-    case NodeKind::kFallback: s = TickFallback(n); break;
-    case NodeKind::kReactiveFallback: s = TickReactiveFallback(n); break;
+    case NodeKind::kReactiveSequence: s = TickReactive(n, NodeStatus::kFailure); break;
+    case NodeKind::kFallback: s = TickSequential(n, NodeStatus::kSuccess); break;
+    case NodeKind::kReactiveFallback: s = TickReactive(n, NodeStatus::kSuccess); break;
     case NodeKind::kParallel: s = TickParallel(n, i); break;
-    case NodeKind::kInverter: s = TickInverter(n); break;
-    case NodeKind::kForceSuccess: s = TickForce(n, NodeStatus::kSuccess); break;
-    case NodeKind::kForceFailure: s = TickForce(n, NodeStatus::kFailure); break;
-    case NodeKind::kRetryUntilSuccessful: s = TickRetry(n, i); break;
-    case NodeKind::kRepeat: s = TickRepeat(n, i); break;
-    case NodeKind::kKeepRunningUntilFailure: s = TickKeepRunningUntilFailure(n); break;
+    case NodeKind::kInverter: s = TickMapped(n, NodeStatus::kFailure, NodeStatus::kSuccess); break;
+    case NodeKind::kForceSuccess:
+      s = TickMapped(n, NodeStatus::kSuccess, NodeStatus::kSuccess);
+      break;
+    case NodeKind::kForceFailure:
+      s = TickMapped(n, NodeStatus::kFailure, NodeStatus::kFailure);
+      break;
+    case NodeKind::kRetryUntilSuccessful: s = TickLoop(n, i, NodeStatus::kSuccess); break;
+    case NodeKind::kRepeat: s = TickLoop(n, i, NodeStatus::kFailure); break;
+    case NodeKind::kKeepRunningUntilFailure:
+      s = TickMapped(n, NodeStatus::kRunning, NodeStatus::kFailure);
+      break;
     case NodeKind::kTimeout: s = TickTimeout(n, i); break;
     case NodeKind::kDelay: s = TickDelay(n, i); break;
     case NodeKind::kSubTree: s = TickSubTree(n); break;

@@ -34,6 +34,11 @@ class NodeContext {
   int node = -1;
 };
 
+// SUCCESS <-> FAILURE.
+inline NodeStatus Opposite(NodeStatus s) {
+  return s == NodeStatus::kSuccess ? NodeStatus::kFailure : NodeStatus::kSuccess;
+}
+
 // The flags handles of literals and learnables point at.
 extern const bool kAlwaysSet;
 
@@ -103,20 +108,18 @@ class Executor {
   std::string Describe(int32_t i) const;
 
   // control_nodes.cc
-  NodeStatus TickSequence(RtNode& n);
+  NodeStatus TickSequential(RtNode& n, NodeStatus stop_on);  // Sequence, Fallback
   NodeStatus TickSequenceWithMemory(RtNode& n);
-  NodeStatus TickReactiveSequence(RtNode& n);
-  NodeStatus TickFallback(RtNode& n);
-  NodeStatus TickReactiveFallback(RtNode& n);
+  NodeStatus TickReactive(RtNode& n, NodeStatus stop_on);  // ReactiveSequence, ReactiveFallback
   NodeStatus TickParallel(RtNode& n, int32_t i);
   void HaltReactiveSiblings(const RtNode& n, int32_t running);
 
   // decorator_nodes.cc
-  NodeStatus TickInverter(RtNode& n);
-  NodeStatus TickForce(RtNode& n, NodeStatus result);
-  NodeStatus TickRetry(RtNode& n, int32_t i);
-  NodeStatus TickRepeat(RtNode& n, int32_t i);
-  NodeStatus TickKeepRunningUntilFailure(RtNode& n);
+  // Inverter, ForceSuccess, ForceFailure, KeepRunningUntilFailure.
+  NodeStatus TickMapped(RtNode& n, NodeStatus on_success, NodeStatus on_failure);
+  NodeStatus TickLoop(RtNode& n, int32_t i, NodeStatus finish);  // RetryUntilSuccessful, Repeat
+  int64_t StartTimer(RtNode& n, int32_t i, int* msec);
+  NodeStatus TickTimedChild(RtNode& n);
   NodeStatus TickTimeout(RtNode& n, int32_t i);
   NodeStatus TickDelay(RtNode& n, int32_t i);
   NodeStatus TickSubTree(RtNode& n);
