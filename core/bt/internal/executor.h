@@ -133,7 +133,6 @@ class Executor {
   const Clock* clock_;
 
   std::vector<RtNode> nodes_;
-  std::vector<std::unique_ptr<LeafNode>> leaves_;
   std::vector<Slot> slots_;
   std::vector<double> learn_;
   std::vector<NodeContext> contexts_;
@@ -145,6 +144,9 @@ class Executor {
   int32_t current_ = 0;        // the node being ticked (for exception reports)
   Status error_;
   Status init_error_;          // a NodeInit misuse during Build()
+
+  // Declared last so the leaves are destroyed first, while everything their handles reach lives.
+  std::vector<std::unique_ptr<LeafNode>> leaves_;
 };
 
 }  // namespace btrl::bt::internal
