@@ -2,8 +2,8 @@
 // (`bb.Set<double>("goal_x", 1.0)`) and reads its outputs by key.
 //
 // Every entry that a port of the main tree uses (directly, or through SubTree remapping) exists
-// from instantiation on, with the type the ports agreed on at load time, and starts unset (except
-// SubTree literals). Set() on such an entry must use that type. Set() on a key no port uses
+// from instantiation on, with the type the ports agreed on at load time, and starts unset. Set() on
+// such an entry must use that type. Set() on a key no port uses
 // creates an entry of the given type, so a caller may keep its own values next to the tree's.
 // SubTrees' isolated blackboards are not reachable from here, as in BT.CPP.
 //
