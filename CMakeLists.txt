@@ -29,6 +29,9 @@ if(BTRL_BUILD_TESTS)
 endif()
 include(cmake/btrl_helpers.cmake)
 
+# Imported targets are directory-scoped: find packages used by several modules here.
+find_package(Torch REQUIRED)
+
 # Dependency order: each module may only use the ones added before it.
 add_subdirectory(core/common)
 add_subdirectory(core/bt)

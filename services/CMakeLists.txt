@@ -1,1 +1,4 @@
-# (filled in by later modules)
+# Services: long-running processes and the command line. train/ is the single-process training
+# loop (no transport); cli/ is the `btrl` command.
+add_subdirectory(train)
+add_subdirectory(cli)

@@ -1,6 +1,6 @@
 # btrl_rl: SAC (explicit-gradient learner + autograd reference), Adam, replay buffer. LibTorch only;
 # no transport, no storage.
-find_package(Torch REQUIRED)
+
 
 add_library(btrl_rl kernels.cc mlp.cc adam.cc replay_buffer.cc sac_learner.cc math_setup.cc)
 target_link_libraries(btrl_rl PUBLIC btrl_common ${TORCH_LIBRARIES})

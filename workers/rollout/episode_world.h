@@ -31,6 +31,8 @@ class EpisodeWorld : public bt::Host {
   virtual void State(std::span<float> x) const = 0;
   // Reward accrued since the last call (0 if none).
   virtual double TakeReward() = 0;
+  // Everything earned this episode so far (unscaled), whoever collected it.
+  virtual double episode_return() const = 0;
   // Called after every tick of the tree (advance the clock, step physics).
   virtual void AfterTick() = 0;
   // Called once when the root returned kSuccess or kFailure: fixes the outcome and adds any

@@ -14,11 +14,12 @@ StepBasedSource::StepBasedSource(const bt::ParameterSpace& space, int context_di
       obs_dim_(ObsDim(context_dim, state_dim)),
       action_(space.max_components()) {}
 
-void StepBasedSource::BeginEpisode(EpisodeWorld* world, Policy* policy) {
+void StepBasedSource::BeginEpisode(EpisodeWorld* world, Policy* policy, TransitionSink* sink) {
   BTRL_CHECK_EQ(static_cast<int>(world->context().size()), context_dim_);
   BTRL_CHECK_EQ(world->state_dim(), state_dim_);
   world_ = world;
   policy_ = policy;
+  sink_ = sink;
   transitions_.clear();
 }
 
@@ -40,6 +41,7 @@ Status StepBasedSource::SelectParameters(const bt::ParameterizedAction& an, std:
     prev.reward += reward;
     prev.next_obs = obs;
     prev.terminal = false;
+    if (sink_ != nullptr) BTRL_RETURN_IF_ERROR(sink_->Accept(prev));
   }
   Status s = policy_->Act(obs, action_);
   if (!s.ok()) return s.WithContext("upper-level policy at AN " + std::to_string(an.index));
@@ -55,25 +57,30 @@ Status StepBasedSource::SelectParameters(const bt::ParameterizedAction& an, std:
   return Status::Ok();
 }
 
-void StepBasedSource::EndEpisode() {
+Status StepBasedSource::EndEpisode() {
   BTRL_CHECK(world_ != nullptr);
   const double reward = world_->TakeReward();
+  Status s;
   if (!transitions_.empty()) {
     Transition& last = transitions_.back();
     last.reward += reward;
     Observe(0, &last.next_obs);  // a_{t+1} = none
     last.terminal = true;
+    if (sink_ != nullptr) s = sink_->Accept(last);
   }
   world_ = nullptr;
   policy_ = nullptr;
+  sink_ = nullptr;
+  return s;
 }
 
 EpisodeBasedSource::EpisodeBasedSource(const bt::ParameterSpace& space, int context_dim)
     : space_(space), context_dim_(context_dim) {}
 
-void EpisodeBasedSource::BeginEpisode(EpisodeWorld* world, Policy* policy) {
+void EpisodeBasedSource::BeginEpisode(EpisodeWorld* world, Policy* policy, TransitionSink* sink) {
   world_ = world;
   policy_ = policy;
+  sink_ = sink;
   transitions_.clear();
 }
 
@@ -97,16 +104,20 @@ Status EpisodeBasedSource::SelectParameters(const bt::ParameterizedAction& an, s
   return Status::Ok();
 }
 
-void EpisodeBasedSource::EndEpisode() {
+Status EpisodeBasedSource::EndEpisode() {
   BTRL_CHECK(world_ != nullptr);
+  Status s;
   if (!transitions_.empty()) {
     Transition& t = transitions_.front();
-    t.reward = world_->TakeReward();  // the caller must not have collected rewards meanwhile
+    t.reward = world_->TakeReward();  // the whole return: nobody collected rewards meanwhile
     t.next_obs = t.obs;
     t.terminal = true;
+    if (sink_ != nullptr) s = sink_->Accept(t);
   }
   world_ = nullptr;
   policy_ = nullptr;
+  sink_ = nullptr;
+  return s;
 }
 
 FixedThetaSource::FixedThetaSource(const bt::ParameterSpace& space, std::vector<double> theta)

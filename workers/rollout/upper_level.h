@@ -45,6 +45,14 @@ struct Transition {
 inline double Unscale(double a, double lo, double hi) { return lo + 0.5 * (a + 1.0) * (hi - lo); }
 inline double Scale(double v, double lo, double hi) { return 2.0 * (v - lo) / (hi - lo) - 1.0; }
 
+// Receives each transition as soon as it is complete — before the policy acts again — so a learner
+// can take its gradient step between two actions of one episode, exactly as SB3 steps an env.
+class TransitionSink {
+ public:
+  virtual ~TransitionSink() = default;
+  virtual Status Accept(const Transition& t) = 0;
+};
+
 class StepBasedSource : public bt::ParameterSource {
  public:
   // The observation is [c (context dim), i (1 value), x (state dim)].
@@ -54,10 +62,11 @@ class StepBasedSource : public bt::ParameterSource {
   int obs_dim() const { return obs_dim_; }
   int action_dim() const { return space_.max_components(); }
 
-  // Starts an episode in `world` with `policy` (both must outlive it).
-  void BeginEpisode(EpisodeWorld* world, Policy* policy);
-  // Closes the open transition after world.Finish() (collects the remaining reward).
-  void EndEpisode();
+  // Starts an episode in `world` with `policy` (both must outlive it); sink may be null.
+  void BeginEpisode(EpisodeWorld* world, Policy* policy, TransitionSink* sink = nullptr);
+  // Closes the open transition after world.Finish() (collects the remaining reward) and hands it
+  // to the sink.
+  Status EndEpisode();
   // The transitions of the current/last episode, in order.
   const std::vector<Transition>& transitions() const { return transitions_; }
 
@@ -70,6 +79,7 @@ class StepBasedSource : public bt::ParameterSource {
   int context_dim_, state_dim_, obs_dim_;
   EpisodeWorld* world_ = nullptr;
   Policy* policy_ = nullptr;
+  TransitionSink* sink_ = nullptr;
   std::vector<Transition> transitions_;
   std::vector<float> action_;
 };
@@ -81,8 +91,8 @@ class EpisodeBasedSource : public bt::ParameterSource {
   int obs_dim() const { return context_dim_; }
   int action_dim() const { return space_.total_components(); }
 
-  void BeginEpisode(EpisodeWorld* world, Policy* policy);
-  void EndEpisode();
+  void BeginEpisode(EpisodeWorld* world, Policy* policy, TransitionSink* sink = nullptr);
+  Status EndEpisode();
   // Empty if no parameterized AN ran.
   const std::vector<Transition>& transitions() const { return transitions_; }
 
@@ -93,6 +103,7 @@ class EpisodeBasedSource : public bt::ParameterSource {
   int context_dim_;
   EpisodeWorld* world_ = nullptr;
   Policy* policy_ = nullptr;
+  TransitionSink* sink_ = nullptr;
   std::vector<Transition> transitions_;
 };
 

@@ -1,5 +1,7 @@
 #include "workers/sim/flat_obstacle2d_env.h"
 
+#include <algorithm>
+
 #include "core/common/logging.h"
 
 namespace btrl::sim {
@@ -19,7 +21,9 @@ FlatStep FlatObstacle2dEnv::Step(std::span<const float> action) {
   const o2d::Vec2 from = world_.position();
   const o2d::Vec2 to = o2d::ClampToWorkspace(
       {from.x + o2d::kFlatMoveBound * action[0], from.z + o2d::kFlatMoveBound * action[1]});
-  const int n = o2d::WaypointCount(o2d::Norm(to - from));
+  // A zero-length move (a zero action, or pushing against the workspace edge) still takes one
+  // controller step: one way-point where the robot stands, so every step spends budget.
+  const int n = std::max(1, o2d::WaypointCount(o2d::Norm(to - from)));
   FlatStep step;
   for (int k = 1; k <= n; ++k) {
     if (!world_.ExecuteWaypoint(o2d::Waypoint(from, to, k, n))) break;

@@ -2,7 +2,9 @@
 // [dx, dz] in [-0.05, 0.05]^2 is one straight move executed as way-points 0.01 apart, with the same
 // per-way-point rewards as obstacle2d. The episode succeeds when a way-point comes within 0.02 of
 // G (then w_s * r_s is paid), ends on a collision, and is truncated (a time limit: bootstrapped,
-// not terminal) when the 200-way-point budget is spent.
+// not terminal) when the 200-way-point budget is spent. A zero-length move (a zero action, or one
+// pushing against the workspace edge) executes one way-point where the robot stands, so every
+// action spends budget and an episode always ends.
 //
 // Observation: [h_o, w_o, x_o, x, z]. Thread safety: none.
 #pragma once

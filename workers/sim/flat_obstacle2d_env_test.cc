@@ -53,5 +53,20 @@ TEST(FlatObstacle2dEnvTest, TheWayPointBudgetTruncatesWithoutTerminating) {
   EXPECT_EQ(env.outcome(), tasks::Outcome::kTimeout);
 }
 
+TEST(FlatObstacle2dEnvTest, PushingAgainstTheWorkspaceEdgeStillSpendsBudget) {
+  FlatObstacle2dEnv env;
+  ASSERT_TRUE(env.Reset({0.05, 0.05, 0.6}).ok());
+  const float down[2] = {0.0f, -1.0f};
+  FlatStep s;
+  int n = 0;
+  while (!s.done() && n < 1000) {
+    s = env.Step(down);
+    ++n;
+  }
+  EXPECT_TRUE(s.truncated);
+  EXPECT_LT(n, 205);
+  EXPECT_EQ(env.world().position().z, 0.0);
+}
+
 }  // namespace
 }  // namespace btrl::sim

@@ -145,7 +145,7 @@ TEST(Obstacle2dEpisodeTest, StepBasedTransitionsSplitTheReturnByAction) {
   ASSERT_TRUE(inst.ok());
   auto summary = rollout::RunEpisode(**inst, *world);
   ASSERT_TRUE(summary.ok());
-  source.EndEpisode();
+  ASSERT_TRUE(source.EndEpisode().ok());
   ASSERT_EQ(summary->outcome, tasks::Outcome::kSuccess);
   const auto& tr = source.transitions();
   ASSERT_EQ(tr.size(), 3u);

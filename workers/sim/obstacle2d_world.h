@@ -51,7 +51,7 @@ class Obstacle2dWorld final : public rollout::EpisodeWorld {
   void MarkFlatSuccess();
 
   const std::vector<WaypointRecord>& trace() const { return trace_; }
-  double episode_return() const { return episode_return_; }
+  double episode_return() const override { return episode_return_; }
 
   // EpisodeWorld.
   const tasks::Context& context() const override { return context_; }

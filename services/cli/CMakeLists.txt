@@ -1,0 +1,1 @@
+# btrl command line: filled in with the CLI.
