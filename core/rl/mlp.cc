@@ -116,6 +116,21 @@ void Mlp::Backward(MlpTape* tape, const at::Tensor& d_out, WeightGrads weight_gr
   }
 }
 
+int64_t Mlp::ForwardFlops(int64_t n) const {
+  int64_t f = 0;
+  for (int64_t l = 0; l < num_layers(); ++l) f += 2 * n * sizes_[l] * sizes_[l + 1];
+  return f;
+}
+
+int64_t Mlp::BackwardFlops(int64_t n, WeightGrads weight_grads, int64_t input_cols) const {
+  int64_t f = 0;
+  for (int64_t l = 0; l < num_layers(); ++l) {
+    if (weight_grads == WeightGrads::kWrite) f += 2 * n * sizes_[l] * sizes_[l + 1];
+    if (l > 0) f += 2 * n * sizes_[l] * sizes_[l + 1];
+  }
+  return f + 2 * n * input_cols * sizes_[1];
+}
+
 void Mlp::CopyParamsFrom(const Mlp& other) {
   BTRL_CHECK(sizes_ == other.sizes_) << "CopyParamsFrom between networks of different sizes";
   params_.copy_(other.params_);

@@ -74,6 +74,11 @@ class Mlp {
   void Backward(MlpTape* tape, const at::Tensor& d_out, WeightGrads weight_grads,
                 at::Tensor* d_input, int64_t input_begin = 0, int64_t input_end = -1);
 
+  // Floating-point operations of the matrix products of Forward / Backward for a batch of n rows
+  // (2 per multiply-add; element-wise work not counted).
+  int64_t ForwardFlops(int64_t n) const;
+  int64_t BackwardFlops(int64_t n, WeightGrads weight_grads, int64_t input_cols) const;
+
   // Copies another network's parameters (same sizes).
   void CopyParamsFrom(const Mlp& other);
 

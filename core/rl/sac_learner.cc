@@ -104,6 +104,19 @@ void SacLearner::FillCriticInput(const float* obs, const float* act, int64_t bat
   }
 }
 
+int64_t SacLearner::UpdateFlops(int64_t batch) const {
+  using WG = Mlp::WeightGrads;
+  const int64_t a = options_.action_dim;
+  int64_t f = actor_->ForwardFlops(2 * batch);                       // pi(.|s), pi(.|s')
+  f += 2 * targets_[0]->ForwardFlops(batch);                         // target critics
+  f += 2 * critics_[0]->ForwardFlops(batch);                         // Q(s, a)
+  f += 2 * critics_[0]->BackwardFlops(batch, WG::kWrite, 0);         // critic weights
+  f += 2 * critics_[0]->ForwardFlops(batch);                         // Q(s, a_pi)
+  f += 2 * critics_[0]->BackwardFlops(batch, WG::kSkip, a);          // dQ/da_pi, frozen critics
+  f += actor_->BackwardFlops(batch, WG::kWrite, 0);                  // actor weights
+  return f;
+}
+
 Status SacLearner::Act(std::span<const float> obs, bool deterministic, Rng* rng,
                        std::span<float> action) {
   const int a = options_.action_dim;

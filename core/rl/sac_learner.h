@@ -83,6 +83,11 @@ class SacLearner {
   StatusOr<SacUpdateStats> Update(const SacBatch& batch, Rng& rng);
 
   int64_t num_updates() const { return num_updates_; }
+
+  // Matrix-product FLOPs of one Update at this batch size: the work no implementation of these
+  // semantics can skip (gradients nobody reads excluded). Divided into a machine's GEMM rate it
+  // gives the update-rate ceiling `btrl bench` reports.
+  int64_t UpdateFlops(int64_t batch) const;
   float ent_coef() const { return std::exp(log_ent_coef_); }
 
   // State, for checkpoints and tests. The critic pair and its targets each live in one flat tensor

@@ -1,1 +1,8 @@
-# btrl command line: filled in with the CLI.
+# The `btrl` command line.
+add_library(btrl_cli flags.cc train_command.cc rollout_command.cc bench_command.cc)
+target_link_libraries(btrl_cli PUBLIC btrl_train btrl_sim btrl_rl_reference btrl_rl btrl_common)
+
+add_executable(btrl main.cc)
+target_link_libraries(btrl PRIVATE btrl_cli)
+
+btrl_test(NAME cli_flags_test SOURCES flags_test.cc LIBS btrl_cli)

@@ -1,8 +1,11 @@
 // Learning curves and their convergence episode (SPEC.md §3): every `eval_every` training episodes
 // the deterministic policy is evaluated once on every training context; the curve is the mean
-// return. The convergence episode is the first evaluation point whose improvement over the point
-// 150 episodes earlier (the latest point at or before episode e - 150) is below 2% of that point's
-// magnitude.
+// return. The convergence episode is the first evaluation point e where the curve improved by less
+// than 2% over the last 150 episodes. "The curve" is its running best (max over points <= e): a
+// single evaluation is one deterministic episode per context, and on the raw curve a dip during
+// early exploration (the policy collides more before it collides less) reads as "no improvement"
+// and would mark convergence before learning started. Improvement is measured against the running
+// best at the latest point at or before e - 150, relative to its magnitude.
 //
 // Thread safety: values and pure functions.
 #pragma once

@@ -22,6 +22,18 @@ TEST(ConvergenceEpisodeTest, FirstPointWithUnderTwoPercentGainOverTheLast150Epis
   EXPECT_EQ(ConvergenceEpisode(c), 340);
 }
 
+TEST(ConvergenceEpisodeTest, AnEarlyDipIsNotConvergence) {
+  // The untrained policy scores 300, exploration drops it to -500, then it learns.
+  auto c = Curve({300, 300, -500, -480, -450, -430, -300, 100, 400, -10, 500, 1300, 1600, 1900,
+                  2000, 2100, 2150, 2200, 2210, 2215, 2220, 2222, 2224, 2226, 2228, 2229});
+  // Raw, episode 180 (-10) vs episode 20 (300) would be a -103% "improvement".
+  const auto e = ConvergenceEpisode(c);
+  ASSERT_TRUE(e.has_value());
+  // Episode 500: best 2229 vs best 2200 at episode 340 (the latest <= 350) is +1.3%; at 480 the
+  // gain over episode 320 (2150) was still 3.6%.
+  EXPECT_EQ(*e, 500);
+}
+
 TEST(ConvergenceEpisodeTest, NeedsAtLeastOneFullWindow) {
   EXPECT_EQ(ConvergenceEpisode(Curve({1000, 1000, 1000})), std::nullopt);
   EXPECT_EQ(ConvergenceEpisode(Curve({1000, 1000, 1000, 1000, 1000, 1000, 1000, 1000, 1000})), 160);

@@ -1,0 +1,159 @@
+// `btrl rollout`: one episode of a task for a given context and theta — the parameter values of
+// all parameterized ANs — printing the AN sequence, the way-points (CSV on request), each
+// transition's reward, the return and the outcome. How users debug a tree and replay a theta.
+#include <cstdio>
+
+#include "core/bt/action_observer.h"
+#include "core/tasks/obstacle2d_rules.h"
+#include "services/cli/commands.h"
+#include "services/cli/flags.h"
+#include "workers/rollout/episode_runner.h"
+#include "workers/rollout/upper_level.h"
+#include "workers/sim/obstacle2d_world.h"
+#include "workers/sim/task.h"
+
+namespace btrl::cli {
+namespace {
+
+struct AnEvent {
+  int an_index;
+  std::string id;
+  int first_step;  // way-points executed before it started
+};
+
+// Prints AN starts/ends and splits the rewards by parameterized AN, as transitions would.
+class TraceObserver : public bt::ActionObserver {
+ public:
+  TraceObserver(sim::Obstacle2dWorld* world, bool print) : world_(world), print_(print) {}
+
+  void OnActionStart(const bt::ActionInfo& a, std::span<const double> theta) override {
+    if (a.an_index > 0) {
+      const double r = world_->TakeReward();
+      if (!transition_rewards_.empty()) transition_rewards_.back() += r;
+      transition_rewards_.push_back(0);
+    }
+    events_.push_back({a.an_index, a.node_id, world_->steps()});
+    if (!print_) return;
+    const auto p = world_->position();
+    std::printf("an %d %s start line=%d step=%d x=%.4f z=%.4f", a.an_index, a.node_id.c_str(), a.line,
+                world_->steps(), p.x, p.z);
+    if (a.action != nullptr) {
+      for (size_t j = 0; j < theta.size(); ++j) {
+        std::printf(" %s=%.4f", a.action->components[j].name.c_str(), theta[j]);
+      }
+    }
+    std::printf("\n");
+  }
+  void OnActionEnd(const bt::ActionInfo& a, bt::NodeStatus result, bool halted) override {
+    if (!print_) return;
+    std::printf("an %d %s end %s step=%d\n", a.an_index, a.node_id.c_str(),
+                halted ? "HALTED" : bt::NodeStatusName(result), world_->steps());
+  }
+  void Finish() {
+    const double r = world_->TakeReward();
+    if (!transition_rewards_.empty()) transition_rewards_.back() += r;
+  }
+
+  const std::vector<double>& transition_rewards() const { return transition_rewards_; }
+  const std::vector<AnEvent>& events() const { return events_; }
+
+ private:
+  sim::Obstacle2dWorld* world_;
+  bool print_;
+  std::vector<double> transition_rewards_;
+  std::vector<AnEvent> events_;
+};
+
+}  // namespace
+
+int RolloutCommand(const std::vector<std::string>& args) {
+  sim::TaskOptions task_options;
+  std::string context_text, theta_text;
+  bool csv = false, help = false;
+  Flags f("rollout");
+  f.String("task", &task_options.name, "task: obstacle2d | obstacle2d-forbidden");
+  f.Int("K", &task_options.num_actions, "parameterized MoveRelative actions in the tree (3..6)");
+  f.String("tree", &task_options.tree_file, "a BT.CPP v4 XML file instead of the built-in tree");
+  f.String("context", &context_text, "the context, comma-separated (obstacle2d: h_o,w_o,x_o)");
+  f.String("theta", &theta_text, "all parameterized ANs' values in order, e.g. 1.dx,1.dz,2.dx,...");
+  f.Bool("csv", &csv, "print the way-points as CSV (step,x,z,d,reward,an) instead of the trace");
+  f.Bool("help", &help, "print this help");
+  if (Status s = f.Parse(args); !s.ok()) return Fail("rollout", s.message(), 2);
+  if (help) {
+    std::fputs(f.Usage().c_str(), stdout);
+    return 0;
+  }
+  auto task = sim::MakeTask(task_options);
+  if (!task.ok()) return Fail("rollout", task.status().message(), 2);
+  const bt::ParameterSpace& space = (*task)->tree().parameter_space();
+  if (context_text.empty()) return Fail("rollout", "--context is required", 2);
+  auto context = ParseDoubleList(context_text, "--context");
+  if (!context.ok()) return Fail("rollout", context.status().message(), 2);
+  if (Status s = (*task)->context_space().Validate(*context); !s.ok()) {
+    return Fail("rollout", "--context: " + s.message(), 2);
+  }
+  std::vector<double> theta(space.total_components(), 0.0);
+  if (!theta_text.empty()) {
+    auto parsed = ParseDoubleList(theta_text, "--theta");
+    if (!parsed.ok()) return Fail("rollout", parsed.status().message(), 2);
+    theta = *parsed;
+  }
+  const std::vector<std::string> names = space.ComponentNames();
+  if (static_cast<int>(theta.size()) != space.total_components()) {
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ",") + n;
+    return Fail("rollout", "--theta needs " + std::to_string(space.total_components()) +
+                               " values (" + list + "), got " + std::to_string(theta.size()), 2);
+  }
+  for (const bt::ParameterizedAction& an : space.actions()) {
+    for (size_t j = 0; j < an.components.size(); ++j) {
+      const int k = space.offset(an.index) + static_cast<int>(j);
+      const bt::ParamComponent& pc = an.components[j];
+      if (theta[k] < pc.lo || theta[k] > pc.hi) {
+        const double clipped = std::min(std::max(theta[k], pc.lo), pc.hi);
+        std::fprintf(stderr, "btrl rollout: warning: theta %s = %g is outside [%g, %g]; clipped to %g\n",
+                     names[k].c_str(), theta[k], pc.lo, pc.hi, clipped);
+        theta[k] = clipped;
+      }
+    }
+  }
+
+  auto world_base = (*task)->NewWorld();
+  auto* world = static_cast<sim::Obstacle2dWorld*>(world_base.get());
+  world->set_record_trace(true);
+  if (Status s = world->Reset(*context); !s.ok()) return Fail("rollout", s.message(), 2);
+  rollout::FixedThetaSource source(space, theta);
+  TraceObserver observer(world, !csv);
+  if (!csv) {
+    std::printf("# rollout task=%s tree=%s %s\n", (*task)->name().c_str(),
+                (*task)->tree_source().c_str(),
+                tasks::FormatContext((*task)->context_space(), *context).c_str());
+  }
+  auto instance = (*task)->tree().Instantiate(
+      {.host = world, .params = &source, .observer = &observer, .clock = &world->clock()});
+  if (!instance.ok()) return Fail("rollout", instance.status().message(), 1);
+  auto summary = rollout::RunEpisode(**instance, *world);
+  if (!summary.ok()) return Fail("rollout", summary.status().message(), 1);
+  observer.Finish();
+
+  if (csv) {
+    std::printf("step,x,z,d,reward,an\n");
+    size_t ev = 0;
+    const auto& events = observer.events();
+    for (size_t k = 0; k < world->trace().size(); ++k) {
+      while (ev + 1 < events.size() && events[ev + 1].first_step <= static_cast<int>(k)) ++ev;
+      const sim::WaypointRecord& w = world->trace()[k];
+      std::printf("%zu,%.6f,%.6f,%.6f,%.6f,%s\n", k + 1, w.p.x, w.p.z, w.distance, w.reward,
+                  events.empty() ? "" : events[ev].id.c_str());
+    }
+    return 0;
+  }
+  for (size_t i = 0; i < observer.transition_rewards().size(); ++i) {
+    std::printf("transition %zu reward=%.6f\n", i + 1, observer.transition_rewards()[i]);
+  }
+  std::printf("return=%.6f outcome=%s steps=%d\n", world->episode_return(),
+              std::string(tasks::OutcomeName(summary->outcome)).c_str(), summary->steps);
+  return 0;
+}
+
+}  // namespace btrl::cli
