@@ -33,8 +33,9 @@ struct EpisodeRun {
   std::vector<WaypointRecord> trace;
 };
 
-EpisodeRun RunWithTheta(const tasks::Context& c, std::vector<double> theta, int k = 3) {
-  auto task = MakeTask({.name = "obstacle2d", .num_actions = k});
+EpisodeRun RunWithTheta(const tasks::Context& c, std::vector<double> theta, int k = 3,
+                        const std::string& name = "obstacle2d") {
+  auto task = MakeTask({.name = name, .num_actions = k});
   EXPECT_TRUE(task.ok()) << task.status();
   auto world_base = (*task)->NewWorld();
   auto* world = static_cast<Obstacle2dWorld*>(world_base.get());
@@ -104,6 +105,20 @@ TEST(Obstacle2dEpisodeTest, APathPastTwoHundredWayPointsTimesOut) {
   double expected = 0;
   for (const auto& w : run.trace) expected += w.reward;
   EXPECT_NEAR(run.episode_return, expected, 1e-9);  // no completion reward
+}
+
+TEST(Obstacle2dEpisodeTest, EnteringTheForbiddenBandFailsTheForbiddenVariant) {
+  // Band above the obstacle: x in [0.4, 0.5], z in (0.2, 0.3]. Climb to z = 0.25, then go right.
+  const std::vector<double> theta{0.305, 0.2, 0.3, 0.0, 0.2, -0.2, 0.1, 0.0};
+  const EpisodeRun run = RunWithTheta(kContext, theta, 4, "obstacle2d-forbidden");
+  EXPECT_EQ(run.summary.outcome, tasks::Outcome::kForbidden);
+  // The second motion starts at (0.305, 0.25) after 37 way-points; its 10th, x = 0.405, is the
+  // first inside the band.
+  EXPECT_EQ(run.summary.steps, 37 + 10);
+  EXPECT_NEAR(run.trace.back().p.x, 0.405, 1e-9);
+  // The same path is fine without the band.
+  const EpisodeRun plain = RunWithTheta(kContext, theta, 4, "obstacle2d");
+  EXPECT_EQ(plain.summary.outcome, tasks::Outcome::kSuccess);
 }
 
 TEST(Obstacle2dEpisodeTest, OutOfRangeContextIsRejectedByTheWorld) {
