@@ -1,0 +1,135 @@
+#include "storage/db_maintenance.h"
+
+#include <filesystem>
+#include <system_error>
+
+#include "storage/crc32c.h"
+#include "storage/internal/backup.h"
+#include "storage/internal/migrate.h"
+#include "storage/internal/run_queries.h"
+#include "storage/internal/sqlite.h"
+#include "storage/result_store.h"
+#include "storage/schema.h"
+
+namespace btrl::storage {
+
+using internal::Connection;
+using internal::Statement;
+
+namespace {
+
+constexpr const char* kTables[] = {"sweeps",      "runs",        "contexts",   "episodes",
+                                   "curve",       "evaluations", "checkpoints", "replay_log",
+                                   "workers",     "schema_migrations"};
+
+// integrity_check, then the checksums of every checkpoint and replay chunk.
+void CheckContents(Connection& conn, DbCheckReport* r) {
+  auto problem = [&](const std::string& m) { r->problems.push_back(m); };
+  if (auto st = conn.Prepare("PRAGMA integrity_check(100)"); st.ok()) {
+    while (true) {
+      auto row = st->Step();
+      if (!row.ok()) {
+        problem("integrity_check: " + row.status().message());
+        break;
+      }
+      if (!*row) break;
+      const std::string line = st->Text(0);
+      if (line == "ok") r->integrity_ok = true;
+      else problem("integrity_check: " + line);
+    }
+  } else {
+    problem("integrity_check: " + st.status().message());
+  }
+  for (const char* table : kTables) {
+    auto exists = conn.QueryInt(std::string("SELECT count(*) FROM sqlite_schema WHERE type = 'table' "
+                                            "AND name = '") + table + "'");
+    if (!exists.ok() || *exists == 0) continue;
+    auto n = conn.QueryInt(std::string("SELECT count(*) FROM ") + table);
+    if (n.ok()) r->table_rows.emplace_back(table, *n);
+    else problem(std::string("count ") + table + ": " + n.status().message());
+  }
+  if (!r->is_btrl || r->schema_version != kSchemaVersion) return;  // columns may differ
+
+  auto cps = conn.Prepare("SELECT run_id, episode, replay_rows, replay_capacity, state_bytes, "
+                          "state_crc32c, state FROM checkpoints ORDER BY run_id, episode");
+  if (!cps.ok()) return problem("checkpoints: " + cps.status().message());
+  while (true) {
+    auto row = cps->Step();
+    if (!row.ok()) return problem("checkpoints: " + row.status().message());
+    if (!*row) break;
+    const Statement& s = *cps;
+    auto bad = internal::CheckpointProblem(conn, s.Int(0), static_cast<int>(s.Int(1)), s.Int(2),
+                                           s.Int(3), s.Int(4), s.Int(5), s.Blob(6));
+    const std::string which =
+        "checkpoint at episode " + std::to_string(s.Int(1)) + " of run " + std::to_string(s.Int(0));
+    if (!bad.ok()) problem(which + ": " + bad.status().message());
+    else if (!bad->empty()) problem(which + ": " + *bad);
+    else ++r->checkpoints_verified;
+  }
+  auto chunks = conn.Prepare("SELECT run_id, first_row, num_rows, row_bytes, data_crc32c, data "
+                             "FROM replay_log ORDER BY run_id, first_row");
+  if (!chunks.ok()) return problem("replay_log: " + chunks.status().message());
+  while (true) {
+    auto row = chunks->Step();
+    if (!row.ok()) return problem("replay_log: " + row.status().message());
+    if (!*row) break;
+    const Statement& s = *chunks;
+    const std::string_view data = s.Blob(5);
+    if (static_cast<int64_t>(data.size()) != s.Int(2) * s.Int(3) ||
+        Crc32c(data) != static_cast<uint32_t>(s.Int(4))) {
+      problem("replay chunk at row " + std::to_string(s.Int(1)) + " of run " +
+              std::to_string(s.Int(0)) + " is corrupt");
+    } else {
+      ++r->replay_chunks_verified;
+    }
+  }
+}
+
+}  // namespace
+
+StatusOr<DbCheckReport> CheckDatabase(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return NotFoundError(path + " does not exist");
+  DbCheckReport r;
+  r.path = path;
+  r.file_bytes = static_cast<int64_t>(std::filesystem::file_size(path, ec));
+  BTRL_ASSIGN_OR_RETURN(std::unique_ptr<Connection> conn, Connection::Open(path, SQLITE_OPEN_READONLY));
+  sqlite3_limit(conn->get(), SQLITE_LIMIT_ATTACHED, 0);
+  auto state = internal::InspectSchema(*conn);
+  if (!state.ok()) {
+    r.problems.push_back(state.status().message());
+    // A foreign SQLite database can still be integrity-checked; a non-database cannot.
+    if (state.status().code() == StatusCode::kDataLoss) return r;
+  } else {
+    r.is_btrl = !state->empty;
+    r.schema_version = state->version;
+    if (Status s = internal::CheckReadable(*state, path, kSchemaVersion); !s.ok()) {
+      r.problems.push_back(s.message());
+    }
+  }
+  if (auto v = conn->QueryInt("PRAGMA user_version"); v.ok()) r.schema_version = static_cast<int>(*v);
+  if (auto m = conn->QueryText("PRAGMA journal_mode"); m.ok()) r.journal_mode = *m;
+  if (auto v = conn->QueryInt("PRAGMA page_size"); v.ok()) r.page_size = *v;
+  if (auto v = conn->QueryInt("PRAGMA page_count"); v.ok()) r.page_count = *v;
+  if (auto v = conn->QueryInt("PRAGMA freelist_count"); v.ok()) r.freelist_pages = *v;
+  CheckContents(*conn, &r);
+  return r;
+}
+
+Status BackupDatabase(const std::string& path, const std::string& to) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return NotFoundError(path + " does not exist");
+  BTRL_ASSIGN_OR_RETURN(std::unique_ptr<Connection> conn, Connection::Open(path, SQLITE_OPEN_READONLY));
+  BTRL_ASSIGN_OR_RETURN(internal::SchemaState state, internal::InspectSchema(*conn));
+  if (state.empty) return FailedPreconditionError(path + " is an empty database, not a btrl results database");
+  return internal::BackupTo(*conn, to);
+}
+
+StatusOr<MigrationResult> MigrateDatabase(const std::string& path) {
+  OpenOptions options;
+  options.create_if_missing = false;
+  BTRL_ASSIGN_OR_RETURN(std::unique_ptr<ResultStore> store, ResultStore::Open(path, options));
+  return MigrationResult{store->opened_from_version(), kSchemaVersion, store->migration_backup()};
+}
+
+}  // namespace btrl::storage
