@@ -1,0 +1,212 @@
+#include "services/config/sweep_config.h"
+
+#include <google/protobuf/io/tokenizer.h>
+#include <google/protobuf/text_format.h>
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace btrl::config {
+namespace {
+
+constexpr const char* kTasks[] = {"obstacle2d", "obstacle2d-forbidden"};
+constexpr const char* kMethods[] = {"bt-sac", "bt-sac-episode", "sac"};
+
+// Collects the first syntax error with its position.
+class FirstError : public google::protobuf::io::ErrorCollector {
+ public:
+  explicit FirstError(std::string_view source) : source_(source) {}
+  void AddError(int line, google::protobuf::io::ColumnNumber column, const std::string& message) override {
+    if (!message_.empty()) return;
+    message_ = source_ + ":" + std::to_string(line + 1) + ":" + std::to_string(column + 1) + ": " + message;
+  }
+  const std::string& message() const { return message_; }
+
+ private:
+  std::string source_;
+  std::string message_;
+};
+
+std::string Num(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  return std::string(buf, r.ptr);
+}
+
+std::string Allowed(const char* const* names, size_t n) {
+  std::string out;
+  for (size_t i = 0; i < n; ++i) out += (i > 0 ? ", " : "") + std::string(names[i]);
+  return out;
+}
+
+template <size_t N>
+bool OneOf(const std::string& v, const char* const (&names)[N]) {
+  for (const char* n : names) {
+    if (v == n) return true;
+  }
+  return false;
+}
+
+Status Bad(const std::string& field, const std::string& message) {
+  return InvalidArgumentError(field + ": " + message);
+}
+
+// "<field>: <v> is out of range; allowed <lo>..<hi>" for integers.
+Status IntIn(const std::string& field, int64_t v, int64_t lo, int64_t hi) {
+  if (v >= lo && v <= hi) return Status::Ok();
+  return Bad(field, std::to_string(v) + " is out of range; allowed " + std::to_string(lo) + ".." +
+                        std::to_string(hi));
+}
+
+// Reals in an interval; `lo_open` / `hi_open` exclude the ends. NaN is always out.
+Status RealIn(const std::string& field, double v, double lo, bool lo_open, double hi, bool hi_open) {
+  const bool above = lo_open ? v > lo : v >= lo;
+  const bool below = hi_open ? v < hi : v <= hi;
+  if (above && below && std::isfinite(v)) return Status::Ok();
+  const std::string hi_text = std::isinf(hi) ? "inf" : Num(hi);
+  return Bad(field, Num(v) + " is out of range; allowed " + (lo_open ? "(" : "[") + Num(lo) + ", " +
+                        hi_text + (hi_open ? ")" : "]"));
+}
+
+template <typename List>
+Status DistinctInts(const std::string& field, const List& values, int64_t lo, int64_t hi) {
+  std::set<int64_t> seen;
+  for (int i = 0; i < values.size(); ++i) {
+    const std::string f = field + "[" + std::to_string(i) + "]";
+    BTRL_RETURN_IF_ERROR(IntIn(f, values[i], lo, hi));
+    if (!seen.insert(values[i]).second) return Bad(f, std::to_string(values[i]) + " is listed twice");
+  }
+  return Status::Ok();
+}
+
+Status ValidateSac(const SacConfig& s) {
+  BTRL_RETURN_IF_ERROR(RealIn("sac.learning_rate", s.learning_rate(), 0, true, 1, false));
+  BTRL_RETURN_IF_ERROR(IntIn("sac.buffer_size", s.buffer_size(), 1, 1000000000));
+  BTRL_RETURN_IF_ERROR(IntIn("sac.batch_size", s.batch_size(), 1, 1 << 20));
+  if (s.batch_size() > s.buffer_size()) {
+    return Bad("sac.batch_size", std::to_string(s.batch_size()) + " exceeds sac.buffer_size " +
+                                     std::to_string(s.buffer_size()));
+  }
+  BTRL_RETURN_IF_ERROR(IntIn("sac.learning_starts", s.learning_starts(), 0, 1000000000));
+  BTRL_RETURN_IF_ERROR(RealIn("sac.tau", s.tau(), 0, true, 1, false));
+  BTRL_RETURN_IF_ERROR(RealIn("sac.gamma", s.gamma(), 0, false, 1, false));
+  BTRL_RETURN_IF_ERROR(IntIn("sac.gradient_steps", s.gradient_steps(), 1, 1000));
+  for (int i = 0; i < s.hidden_size(); ++i) {
+    BTRL_RETURN_IF_ERROR(IntIn("sac.hidden[" + std::to_string(i) + "]", s.hidden(i), 1, 4096));
+  }
+  if (s.has_reward_scale()) {
+    BTRL_RETURN_IF_ERROR(RealIn("sac.reward_scale", s.reward_scale(), 0, true, HUGE_VAL, true));
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+StatusOr<SweepConfig> ParseSweepConfig(std::string_view text, std::string_view source) {
+  SweepConfig c;
+  FirstError errors(source);
+  google::protobuf::TextFormat::Parser parser;
+  parser.RecordErrorsTo(&errors);
+  // ParseFromString takes a const std::string& (protobuf 3.21).
+  if (!parser.ParseFromString(std::string(text), &c)) {
+    return InvalidArgumentError(errors.message().empty() ? std::string(source) + ": malformed sweep config"
+                                                         : errors.message());
+  }
+  return c;
+}
+
+SweepConfig WithDefaults(SweepConfig c) {
+  if (!c.has_num_seeds()) c.set_num_seeds(10);
+  if (!c.has_base_seed()) c.set_base_seed(0);
+  if (!c.has_episodes()) c.set_episodes(2000);
+  if (c.num_actions_size() == 0) c.add_num_actions(3);
+  if (!c.has_checkpoint_every()) c.set_checkpoint_every(100);
+  EvaluationConfig* e = c.mutable_evaluation();
+  if (!e->has_eval_every()) e->set_eval_every(20);
+  if (!e->has_num_validation()) e->set_num_validation(20);
+  if (!e->has_validation_seed()) e->set_validation_seed(20250520);
+  SacConfig* s = c.mutable_sac();
+  if (!s->has_learning_rate()) s->set_learning_rate(3e-4);
+  if (!s->has_batch_size()) s->set_batch_size(256);
+  if (!s->has_buffer_size()) s->set_buffer_size(1000000);
+  if (!s->has_learning_starts()) s->set_learning_starts(100);
+  if (!s->has_tau()) s->set_tau(0.005);
+  if (!s->has_gamma()) s->set_gamma(0.99);
+  if (!s->has_gradient_steps()) s->set_gradient_steps(1);
+  if (s->hidden_size() == 0) {
+    s->add_hidden(256);
+    s->add_hidden(256);
+  }
+  return c;
+}
+
+Status ValidateSweepConfig(const SweepConfig& raw) {
+  const SweepConfig c = WithDefaults(raw);
+  const std::string tasks = Allowed(kTasks, std::size(kTasks));
+  const std::string methods = Allowed(kMethods, std::size(kMethods));
+  if (c.task().empty()) return Bad("task", "required; allowed: " + tasks);
+  if (!OneOf(c.task(), kTasks)) return Bad("task", "'" + c.task() + "' is not a task; allowed: " + tasks);
+  if (c.methods_size() == 0) return Bad("methods", "required: one or more of " + methods);
+  std::set<std::string> seen;
+  bool flat_sac = false;
+  for (int i = 0; i < c.methods_size(); ++i) {
+    const std::string f = "methods[" + std::to_string(i) + "]";
+    const std::string& m = c.methods(i);
+    if (!OneOf(m, kMethods)) return Bad(f, "'" + m + "' is not a method; allowed: " + methods);
+    if (!seen.insert(m).second) return Bad(f, "'" + m + "' is listed twice");
+    if (m == "sac") {
+      flat_sac = true;
+      if (c.task() != "obstacle2d") {
+        return Bad(f, "'sac' (flat SAC) only runs on task obstacle2d, not " + c.task());
+      }
+    }
+  }
+  if (c.num_contexts_size() == 0) return Bad("num_contexts", "required: training-set sizes in 1..1000");
+  BTRL_RETURN_IF_ERROR(DistinctInts("num_contexts", c.num_contexts(), 1, 1000));
+  BTRL_RETURN_IF_ERROR(IntIn("num_seeds", c.num_seeds(), 1, 1000));
+  BTRL_RETURN_IF_ERROR(IntIn("base_seed", c.base_seed(), 0, int64_t{1} << 62));
+  BTRL_RETURN_IF_ERROR(IntIn("episodes", c.episodes(), 1, 10000000));
+  BTRL_RETURN_IF_ERROR(DistinctInts("num_actions", c.num_actions(), 3, 6));
+  if (c.num_actions_size() > 1 && flat_sac) {
+    return Bad("num_actions", "flat SAC (method 'sac') has no K: list a single value with it");
+  }
+  if (c.num_actions_size() > 1 && !c.tree_file().empty()) {
+    return Bad("num_actions", "a tree_file fixes K: list a single value with it");
+  }
+  BTRL_RETURN_IF_ERROR(IntIn("checkpoint_every", c.checkpoint_every(), 1, 10000000));
+  const EvaluationConfig& e = c.evaluation();
+  if (e.eval_every() < 0 || e.eval_every() > c.episodes()) {
+    return Bad("evaluation.eval_every", std::to_string(e.eval_every()) +
+                                            " is out of range; allowed 0 (no learning curve) or 1.." +
+                                            std::to_string(c.episodes()) + " (episodes)");
+  }
+  BTRL_RETURN_IF_ERROR(IntIn("evaluation.num_validation", e.num_validation(), 1, 1000));
+  return ValidateSac(c.sac());
+}
+
+StatusOr<LoadedSweepConfig> SweepConfigFromText(std::string text, std::string source) {
+  BTRL_ASSIGN_OR_RETURN(SweepConfig c, ParseSweepConfig(text, source));
+  if (Status s = ValidateSweepConfig(c); !s.ok()) return s.WithContext(source);
+  return LoadedSweepConfig{WithDefaults(std::move(c)), std::move(text), std::move(source)};
+}
+
+StatusOr<LoadedSweepConfig> LoadSweepConfig(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return NotFoundError(path + ": cannot read the sweep config");
+  std::ostringstream os;
+  os << in.rdbuf();
+  return SweepConfigFromText(os.str(), path);
+}
+
+std::string ToText(const SweepConfig& c) {
+  google::protobuf::TextFormat::Printer printer;
+  printer.SetUseShortRepeatedPrimitives(true);
+  std::string out;
+  printer.PrintToString(c, &out);
+  return out;
+}
+
+}  // namespace btrl::config
