@@ -15,3 +15,20 @@ int BenchCommand(const std::vector<std::string>& args);
 int Fail(const std::string& command, const std::string& message, int code);
 
 }  // namespace btrl::cli
+
+namespace btrl {
+class Status;
+}  // namespace btrl
+
+namespace btrl::cli {
+
+// Results database commands (query_command.cc, db_command.cc).
+int QueryCommand(const std::vector<std::string>& args);  // btrl query <what> [filters] [--format]
+int SqlCommand(const std::vector<std::string>& args);    // btrl sql "SELECT ..."
+int DbCommand(const std::vector<std::string>& args);     // btrl db check|backup|migrate
+
+// Fail() with the exit code a status calls for: 2 for bad input (kInvalidArgument, kNotFound,
+// kAlreadyExists), 1 for anything else.
+int FailWith(const std::string& command, const Status& s);
+
+}  // namespace btrl::cli

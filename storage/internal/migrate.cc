@@ -27,7 +27,8 @@ StatusOr<SchemaState> InspectSchema(Connection& conn) {
   auto app = conn.QueryInt("PRAGMA application_id");
   if (!app.ok()) {
     if (app.status().code() == StatusCode::kDataLoss) {
-      return DataLossError(path + " is not a btrl results database: " + app.status().message());
+      // SQLite's own words ("file is not a database"), without the SQL that hit them.
+      return DataLossError(path + " is not a btrl results database: " + sqlite3_errmsg(conn.get()));
     }
     return app.status().WithContext(path);
   }
