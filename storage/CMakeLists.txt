@@ -20,8 +20,8 @@ target_link_libraries(btrl_storage PUBLIC btrl_common PRIVATE SQLite::SQLite3)
 
 if(BTRL_BUILD_TESTS)
   # Shared by the tests here, tests/storage and the CLI tests.
-  add_library(btrl_storage_testing testing/temp_dir.cc testing/checkpoint_fixture.cc)
-  target_link_libraries(btrl_storage_testing PUBLIC btrl_storage)
+  add_library(btrl_storage_testing testing/temp_dir.cc testing/checkpoint_fixture.cc testing/capture.cc)
+  target_link_libraries(btrl_storage_testing PUBLIC btrl_storage GTest::gtest)
 endif()
 btrl_test(NAME storage_test
   SOURCES crc32c_test.cc json_test.cc schema_test.cc result_store_test.cc result_reader_test.cc

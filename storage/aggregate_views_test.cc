@@ -23,7 +23,7 @@ std::vector<EvaluationRow> Eval(const std::vector<double>& returns, const std::v
 CheckpointWrite Curve(int episode, std::vector<CurveRow> points) {
   CheckpointWrite w;
   w.episode = episode;
-  w.state = "s";
+  w.state.assign(1, 's');  // (not = "s": GCC 12 warns falsely, -Wrestrict)
   w.curve = std::move(points);
   w.replay_capacity = 100;
   return w;

@@ -25,21 +25,18 @@ constexpr const char* kTables[] = {"sweeps",      "runs",        "contexts",   "
 // integrity_check, then the checksums of every checkpoint and replay chunk.
 void CheckContents(Connection& conn, DbCheckReport* r) {
   auto problem = [&](const std::string& m) { r->problems.push_back(m); };
-  if (auto st = conn.Prepare("PRAGMA integrity_check(100)"); st.ok()) {
-    while (true) {
-      auto row = st->Step();
-      if (!row.ok()) {
-        problem("integrity_check: " + row.status().message());
-        break;
-      }
-      if (!*row) break;
-      const std::string line = st->Text(0);
-      if (line == "ok") r->integrity_ok = true;
-      else problem("integrity_check: " + line);
-    }
-  } else {
-    problem("integrity_check: " + st.status().message());
-  }
+  // Runs `sql`, calling row(st) on each row; a failing query is a problem named `what`.
+  auto scan = [&](const char* sql, const char* what, auto&& row) {
+    auto st = conn.Prepare(sql);
+    const Status s = st.ok() ? internal::ForEachRow(*st, row) : st.status();
+    if (!s.ok()) problem(std::string(what) + ": " + s.message());
+  };
+  scan("PRAGMA integrity_check(100)", "integrity_check", [&](const Statement& st) {
+    const std::string line = st.Text(0);
+    if (line == "ok") r->integrity_ok = true;
+    else problem("integrity_check: " + line);
+    return Status::Ok();
+  });
   for (const char* table : kTables) {
     auto exists = conn.QueryInt(std::string("SELECT count(*) FROM sqlite_schema WHERE type = 'table' "
                                             "AND name = '") + table + "'");
@@ -50,39 +47,35 @@ void CheckContents(Connection& conn, DbCheckReport* r) {
   }
   if (!r->is_btrl || r->schema_version != kSchemaVersion) return;  // columns may differ
 
-  auto cps = conn.Prepare("SELECT run_id, episode, replay_rows, replay_capacity, state_bytes, "
-                          "state_crc32c, state FROM checkpoints ORDER BY run_id, episode");
-  if (!cps.ok()) return problem("checkpoints: " + cps.status().message());
-  while (true) {
-    auto row = cps->Step();
-    if (!row.ok()) return problem("checkpoints: " + row.status().message());
-    if (!*row) break;
-    const Statement& s = *cps;
-    auto bad = internal::CheckpointProblem(conn, s.Int(0), static_cast<int>(s.Int(1)), s.Int(2),
-                                           s.Int(3), s.Int(4), s.Int(5), s.Blob(6));
-    const std::string which =
-        "checkpoint at episode " + std::to_string(s.Int(1)) + " of run " + std::to_string(s.Int(0));
-    if (!bad.ok()) problem(which + ": " + bad.status().message());
-    else if (!bad->empty()) problem(which + ": " + *bad);
-    else ++r->checkpoints_verified;
-  }
-  auto chunks = conn.Prepare("SELECT run_id, first_row, num_rows, row_bytes, data_crc32c, data "
-                             "FROM replay_log ORDER BY run_id, first_row");
-  if (!chunks.ok()) return problem("replay_log: " + chunks.status().message());
-  while (true) {
-    auto row = chunks->Step();
-    if (!row.ok()) return problem("replay_log: " + row.status().message());
-    if (!*row) break;
-    const Statement& s = *chunks;
-    const std::string_view data = s.Blob(5);
-    if (static_cast<int64_t>(data.size()) != s.Int(2) * s.Int(3) ||
-        Crc32c(data) != static_cast<uint32_t>(s.Int(4))) {
-      problem("replay chunk at row " + std::to_string(s.Int(1)) + " of run " +
-              std::to_string(s.Int(0)) + " is corrupt");
-    } else {
-      ++r->replay_chunks_verified;
-    }
-  }
+  // Each checkpoint must verify (state CRC, replay rows present) and each replay chunk its CRC.
+  scan("SELECT run_id, episode, replay_rows, replay_capacity, state_bytes, state_crc32c, state "
+       "FROM checkpoints ORDER BY run_id, episode",
+       "checkpoints", [&](const Statement& st) -> Status {
+         BTRL_ASSIGN_OR_RETURN(std::string bad,
+                               internal::CheckpointProblem(conn, st.Int(0), static_cast<int>(st.Int(1)),
+                                                           st.Int(2), st.Int(3), st.Int(4), st.Int(5),
+                                                           st.Blob(6)));
+         if (bad.empty()) {
+           ++r->checkpoints_verified;
+         } else {
+           problem("checkpoint at episode " + std::to_string(st.Int(1)) + " of run " +
+                   std::to_string(st.Int(0)) + ": " + bad);
+         }
+         return Status::Ok();
+       });
+  scan("SELECT run_id, first_row, num_rows, row_bytes, data_crc32c, data FROM replay_log "
+       "ORDER BY run_id, first_row",
+       "replay_log", [&](const Statement& st) {
+         const std::string_view data = st.Blob(5);
+         if (static_cast<int64_t>(data.size()) == st.Int(2) * st.Int(3) &&
+             Crc32c(data) == static_cast<uint32_t>(st.Int(4))) {
+           ++r->replay_chunks_verified;
+         } else {
+           problem("replay chunk at row " + std::to_string(st.Int(1)) + " of run " +
+                   std::to_string(st.Int(0)) + " is corrupt");
+         }
+         return Status::Ok();
+       });
 }
 
 }  // namespace

@@ -71,11 +71,14 @@ template <typename Fn>
 Status ForEachRow(Connection& conn, const std::string& sql, const Where& where, Fn&& row) {
   BTRL_ASSIGN_OR_RETURN(Statement st, conn.Cached(sql));
   where.BindTo(st);
-  while (true) {
-    BTRL_ASSIGN_OR_RETURN(bool has, st.Step());
-    if (!has) return Status::Ok();
-    BTRL_RETURN_IF_ERROR(row(st));
+  return internal::ForEachRow(st, std::forward<Fn>(row));
+}
+
+Status RefuseSeedFilters(const RunFilter& f) {
+  if (f.seed_index || f.run) {
+    return InvalidArgumentError("aggregates are over seeds: a seed index or run filter does not apply");
   }
+  return Status::Ok();
 }
 
 }  // namespace
@@ -95,6 +98,23 @@ StatusOr<std::unique_ptr<ResultReader>> ResultReader::Open(const std::string& pa
   BTRL_ASSIGN_OR_RETURN(internal::SchemaState state, internal::InspectSchema(*conn));
   BTRL_RETURN_IF_ERROR(internal::CheckReadable(state, path, kSchemaVersion));
   return std::unique_ptr<ResultReader>(new ResultReader(path, std::move(conn)));
+}
+
+template <typename T, typename Fn>
+StatusOr<std::vector<T>> ResultReader::Select(const RunFilter& f, const std::string& prefix,
+                                              const std::string& select, const std::string& order,
+                                              Fn&& row) {
+  std::lock_guard<std::mutex> lock(mu_);
+  BTRL_RETURN_IF_ERROR(CheckFilterIds(f));
+  const Where where = RunWhere(f, prefix);
+  std::vector<T> out;
+  BTRL_RETURN_IF_ERROR(ForEachRow(*conn_, select + where.sql + " ORDER BY " + order, where,
+                                  [&](const Statement& st) -> Status {
+                                    BTRL_ASSIGN_OR_RETURN(T value, row(st));
+                                    out.push_back(std::move(value));
+                                    return Status::Ok();
+                                  }));
+  return out;
 }
 
 Status ResultReader::CheckFilterIds(const RunFilter& f) {
@@ -127,133 +147,98 @@ StatusOr<std::vector<SweepInfo>> ResultReader::Sweeps(const RunFilter& f) {
 }
 
 StatusOr<std::vector<RunInfo>> ResultReader::Runs(const RunFilter& f) {
-  std::lock_guard<std::mutex> lock(mu_);
-  BTRL_RETURN_IF_ERROR(CheckFilterIds(f));
-  const Where where = RunWhere(f, "r.");
-  const std::string sql =
+  return Select<RunInfo>(
+      f, "r.",
       "SELECT r.id, r.sweep_id, r.task, r.method, r.num_contexts, r.num_actions, r.seed_index, "
       "r.seed, r.seeds_json, r.status, r.attempts, r.error, r.created_at, r.started_at, "
       "r.finished_at, (SELECT count(*) FROM episodes e WHERE e.run_id = r.id), "
-      "(SELECT max(episode) FROM checkpoints c WHERE c.run_id = r.id) FROM runs r" + where.sql +
-      " ORDER BY r.sweep_id, r.task, r.method, r.num_contexts, r.num_actions, r.seed_index";
-  std::vector<RunInfo> out;
-  BTRL_RETURN_IF_ERROR(ForEachRow(*conn_, sql, where, [&](const Statement& st) {
-    RunInfo r;
-    r.id = st.Int(0);
-    r.record = {st.Int(1), st.Text(2), st.Text(3), static_cast<int>(st.Int(4)),
-                static_cast<int>(st.Int(5)), static_cast<int>(st.Int(6)), st.Int(7), st.Text(8)};
-    r.status = st.Text(9);
-    r.attempts = static_cast<int>(st.Int(10));
-    r.error = st.Text(11);
-    r.created_at = st.Text(12);
-    r.started_at = st.Text(13);
-    r.finished_at = st.Text(14);
-    r.episodes = static_cast<int>(st.Int(15));
-    if (!st.IsNull(16)) r.last_checkpoint = static_cast<int>(st.Int(16));
-    out.push_back(std::move(r));
-    return Status::Ok();
-  }));
-  return out;
+      "(SELECT max(episode) FROM checkpoints c WHERE c.run_id = r.id) FROM runs r",
+      "r.sweep_id, r.task, r.method, r.num_contexts, r.num_actions, r.seed_index",
+      [](const Statement& st) -> StatusOr<RunInfo> {
+        RunInfo r;
+        r.id = st.Int(0);
+        r.record = {st.Int(1), st.Text(2), st.Text(3), static_cast<int>(st.Int(4)),
+                    static_cast<int>(st.Int(5)), static_cast<int>(st.Int(6)), st.Int(7), st.Text(8)};
+        r.status = st.Text(9);
+        r.attempts = static_cast<int>(st.Int(10));
+        r.error = st.Text(11);
+        r.created_at = st.Text(12);
+        r.started_at = st.Text(13);
+        r.finished_at = st.Text(14);
+        r.episodes = static_cast<int>(st.Int(15));
+        if (!st.IsNull(16)) r.last_checkpoint = static_cast<int>(st.Int(16));
+        return r;
+      });
 }
 
 StatusOr<std::vector<RunCurvePoint>> ResultReader::Curves(const RunFilter& f) {
-  std::lock_guard<std::mutex> lock(mu_);
-  BTRL_RETURN_IF_ERROR(CheckFilterIds(f));
-  const Where where = RunWhere(f, "r.");
-  const std::string sql =
+  return Select<RunCurvePoint>(
+      f, "r.",
       "SELECT c.run_id, c.episode, c.mean_return, c.collisions, c.successes FROM curve c "
-      "JOIN runs r ON r.id = c.run_id" + where.sql + " ORDER BY c.run_id, c.episode";
-  std::vector<RunCurvePoint> out;
-  BTRL_RETURN_IF_ERROR(ForEachRow(*conn_, sql, where, [&](const Statement& st) {
-    out.push_back({st.Int(0), {static_cast<int>(st.Int(1)), st.Double(2), static_cast<int>(st.Int(3)),
-                               static_cast<int>(st.Int(4))}});
-    return Status::Ok();
-  }));
-  return out;
+      "JOIN runs r ON r.id = c.run_id",
+      "c.run_id, c.episode", [](const Statement& st) -> StatusOr<RunCurvePoint> {
+        return RunCurvePoint{st.Int(0), {static_cast<int>(st.Int(1)), st.Double(2),
+                                         static_cast<int>(st.Int(3)), static_cast<int>(st.Int(4))}};
+      });
 }
 
 StatusOr<std::vector<RunEvaluation>> ResultReader::Evaluations(const RunFilter& f) {
-  std::lock_guard<std::mutex> lock(mu_);
-  BTRL_RETURN_IF_ERROR(CheckFilterIds(f));
-  const Where where = RunWhere(f, "r.");
-  const std::string sql =
+  return Select<RunEvaluation>(
+      f, "r.",
       "SELECT e.run_id, e.context_idx, e.context_json, e.episode_return, e.outcome, e.steps "
-      "FROM evaluations e JOIN runs r ON r.id = e.run_id" + where.sql +
-      " ORDER BY e.run_id, e.context_idx";
-  std::vector<RunEvaluation> out;
-  BTRL_RETURN_IF_ERROR(ForEachRow(*conn_, sql, where, [&](const Statement& st) -> Status {
-    RunEvaluation e;
-    e.run_id = st.Int(0);
-    e.row.context_idx = static_cast<int>(st.Int(1));
-    BTRL_ASSIGN_OR_RETURN(e.row.context, internal::ParseNumberListJson(st.Text(2)));
-    e.row.episode_return = st.Double(3);
-    e.row.outcome = st.Text(4);
-    e.row.steps = static_cast<int>(st.Int(5));
-    out.push_back(std::move(e));
-    return Status::Ok();
-  }));
-  return out;
+      "FROM evaluations e JOIN runs r ON r.id = e.run_id",
+      "e.run_id, e.context_idx", [](const Statement& st) -> StatusOr<RunEvaluation> {
+        RunEvaluation e;
+        e.run_id = st.Int(0);
+        e.row.context_idx = static_cast<int>(st.Int(1));
+        BTRL_ASSIGN_OR_RETURN(e.row.context, internal::ParseNumberListJson(st.Text(2)));
+        e.row.episode_return = st.Double(3);
+        e.row.outcome = st.Text(4);
+        e.row.steps = static_cast<int>(st.Int(5));
+        return e;
+      });
 }
 
 StatusOr<std::vector<RunEpisode>> ResultReader::Episodes(const RunFilter& f) {
-  std::lock_guard<std::mutex> lock(mu_);
-  BTRL_RETURN_IF_ERROR(CheckFilterIds(f));
-  const Where where = RunWhere(f, "r.");
-  const std::string sql =
+  return Select<RunEpisode>(
+      f, "r.",
       "SELECT e.run_id, e.episode, e.context_idx, e.episode_return, e.outcome, e.steps, "
-      "e.transitions, e.worker, e.wall_ms FROM episodes e JOIN runs r ON r.id = e.run_id" +
-      where.sql + " ORDER BY e.run_id, e.episode";
-  std::vector<RunEpisode> out;
-  BTRL_RETURN_IF_ERROR(ForEachRow(*conn_, sql, where, [&](const Statement& st) {
-    out.push_back({st.Int(0),
-                   {static_cast<int>(st.Int(1)), static_cast<int>(st.Int(2)), st.Double(3), st.Text(4),
-                    static_cast<int>(st.Int(5)), static_cast<int>(st.Int(6)), st.Text(7), st.Double(8)}});
-    return Status::Ok();
-  }));
-  return out;
+      "e.transitions, e.worker, e.wall_ms FROM episodes e JOIN runs r ON r.id = e.run_id",
+      "e.run_id, e.episode", [](const Statement& st) -> StatusOr<RunEpisode> {
+        return RunEpisode{st.Int(0),
+                          {static_cast<int>(st.Int(1)), static_cast<int>(st.Int(2)), st.Double(3),
+                           st.Text(4), static_cast<int>(st.Int(5)), static_cast<int>(st.Int(6)),
+                           st.Text(7), st.Double(8)}};
+      });
 }
 
 StatusOr<std::vector<ValidationAggregate>> ResultReader::Aggregates(const RunFilter& f) {
-  if (f.seed_index || f.run) {
-    return InvalidArgumentError("aggregates are over seeds: a seed index or run filter does not apply");
-  }
-  std::lock_guard<std::mutex> lock(mu_);
-  BTRL_RETURN_IF_ERROR(CheckFilterIds(f));
-  const Where where = RunWhere(f, "");
-  const std::string sql =
+  BTRL_RETURN_IF_ERROR(RefuseSeedFilters(f));
+  return Select<ValidationAggregate>(
+      f, "",
       "SELECT sweep_id, task, method, num_contexts, num_actions, n_seeds, mean_return, "
-      "std_return, mean_collisions, std_collisions FROM validation_aggregates" + where.sql +
-      " ORDER BY sweep_id, task, method, num_contexts, num_actions";
-  std::vector<ValidationAggregate> out;
-  BTRL_RETURN_IF_ERROR(ForEachRow(*conn_, sql, where, [&](const Statement& st) {
-    out.push_back({st.Int(0), st.Text(1), st.Text(2), static_cast<int>(st.Int(3)),
-                   static_cast<int>(st.Int(4)), static_cast<int>(st.Int(5)), st.Double(6),
-                   OptionalReal(st, 7), st.Double(8), OptionalReal(st, 9)});
-    return Status::Ok();
-  }));
-  return out;
+      "std_return, mean_collisions, std_collisions FROM validation_aggregates",
+      "sweep_id, task, method, num_contexts, num_actions",
+      [](const Statement& st) -> StatusOr<ValidationAggregate> {
+        return ValidationAggregate{st.Int(0), st.Text(1), st.Text(2), static_cast<int>(st.Int(3)),
+                                   static_cast<int>(st.Int(4)), static_cast<int>(st.Int(5)),
+                                   st.Double(6), OptionalReal(st, 7), st.Double(8), OptionalReal(st, 9)};
+      });
 }
 
 StatusOr<std::vector<CurveAggregate>> ResultReader::CurveAggregates(const RunFilter& f) {
-  if (f.seed_index || f.run) {
-    return InvalidArgumentError("aggregates are over seeds: a seed index or run filter does not apply");
-  }
-  std::lock_guard<std::mutex> lock(mu_);
-  BTRL_RETURN_IF_ERROR(CheckFilterIds(f));
-  const Where where = RunWhere(f, "");
-  const std::string sql =
+  BTRL_RETURN_IF_ERROR(RefuseSeedFilters(f));
+  return Select<CurveAggregate>(
+      f, "",
       "SELECT sweep_id, task, method, num_contexts, num_actions, episode, n_seeds, mean_return, "
-      "std_return, mean_collisions, mean_successes FROM curve_aggregates" + where.sql +
-      " ORDER BY sweep_id, task, method, num_contexts, num_actions, episode";
-  std::vector<CurveAggregate> out;
-  BTRL_RETURN_IF_ERROR(ForEachRow(*conn_, sql, where, [&](const Statement& st) {
-    out.push_back({st.Int(0), st.Text(1), st.Text(2), static_cast<int>(st.Int(3)),
-                   static_cast<int>(st.Int(4)), static_cast<int>(st.Int(5)),
-                   static_cast<int>(st.Int(6)), st.Double(7), OptionalReal(st, 8), st.Double(9),
-                   st.Double(10)});
-    return Status::Ok();
-  }));
-  return out;
+      "std_return, mean_collisions, mean_successes FROM curve_aggregates",
+      "sweep_id, task, method, num_contexts, num_actions, episode",
+      [](const Statement& st) -> StatusOr<CurveAggregate> {
+        return CurveAggregate{st.Int(0), st.Text(1), st.Text(2), static_cast<int>(st.Int(3)),
+                              static_cast<int>(st.Int(4)), static_cast<int>(st.Int(5)),
+                              static_cast<int>(st.Int(6)), st.Double(7), OptionalReal(st, 8),
+                              st.Double(9), st.Double(10)};
+      });
 }
 
 StatusOr<std::vector<std::vector<double>>> ResultReader::Contexts(int64_t run, ContextSetKind kind) {

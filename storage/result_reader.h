@@ -145,6 +145,11 @@ class ResultReader {
   ResultReader(std::string path, std::unique_ptr<internal::Connection> conn);
   // kNotFound when the filter names a sweep or run that does not exist.
   Status CheckFilterIds(const RunFilter& filter);
+  // Runs `select` + the filter's WHERE (columns qualified by `prefix`) + ORDER BY `order`,
+  // converting each row with row(st) -> StatusOr<T>.
+  template <typename T, typename Fn>
+  StatusOr<std::vector<T>> Select(const RunFilter& filter, const std::string& prefix,
+                                  const std::string& select, const std::string& order, Fn&& row);
 
   std::string path_;
   std::mutex mu_;

@@ -94,10 +94,10 @@ StatusOr<std::unique_ptr<ResultStore>> ResultStore::Open(const std::string& path
   if (mode != "wal") return InternalError(path + ": could not switch to WAL (journal_mode " + mode + ")");
   // FULL: the WAL is synced at every commit, so a committed checkpoint also survives a power cut
   // (NORMAL survives a process crash only). Commits are few (one per checkpoint), so the fsync is
-  // cheap. The WAL is truncated to 64 MB after checkpointing so one big replay chunk does not
-  // leave a huge -wal file behind.
+  // cheap. A WAL that grew past 16 MB (a full replay chunk) is truncated back when it restarts,
+  // instead of keeping its high-water size on disk.
   BTRL_RETURN_IF_ERROR(conn->Exec("PRAGMA synchronous = FULL; PRAGMA foreign_keys = ON; "
-                                  "PRAGMA journal_size_limit = 67108864"));
+                                  "PRAGMA journal_size_limit = 16777216"));
   BTRL_ASSIGN_OR_RETURN(internal::MigrationReport m,
                         internal::MigrateForward(*conn, state, Migrations()));
   if (!m.backup_path.empty()) {

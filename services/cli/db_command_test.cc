@@ -6,6 +6,7 @@
 
 #include "services/cli/commands.h"
 #include "storage/result_store.h"
+#include "storage/testing/capture.h"
 #include "storage/testing/checkpoint_fixture.h"
 #include "storage/testing/temp_dir.h"
 
@@ -17,18 +18,10 @@ using storage::testing::ReadFileBytes;
 using storage::testing::TempDir;
 using storage::testing::WriteFileBytes;
 
-struct Output {
-  int code;
-  std::string out, err;
-};
+using Output = storage::testing::CapturedRun;
 
 Output Db(const std::vector<std::string>& args) {
-  ::testing::internal::CaptureStdout();
-  ::testing::internal::CaptureStderr();
-  const int code = DbCommand(args);
-  std::fflush(stdout);
-  Output o{code, ::testing::internal::GetCapturedStdout(), ::testing::internal::GetCapturedStderr()};
-  return o;
+  return storage::testing::RunCapturing([&] { return DbCommand(args); });
 }
 
 class DbCommandTest : public ::testing::Test {

@@ -6,6 +6,7 @@
 
 #include "services/cli/commands.h"
 #include "storage/result_store.h"
+#include "storage/testing/capture.h"
 #include "storage/testing/temp_dir.h"
 
 namespace btrl::cli {
@@ -15,18 +16,10 @@ using storage::testing::ReadFileBytes;
 using storage::testing::TempDir;
 using storage::testing::WriteFileBytes;
 
-struct Output {
-  int code;
-  std::string out, err;
-};
+using Output = storage::testing::CapturedRun;
 
 Output Invoke(int (*command)(const std::vector<std::string>&), const std::vector<std::string>& args) {
-  ::testing::internal::CaptureStdout();
-  ::testing::internal::CaptureStderr();
-  const int code = command(args);
-  std::fflush(stdout);
-  Output o{code, ::testing::internal::GetCapturedStdout(), ::testing::internal::GetCapturedStderr()};
-  return o;
+  return storage::testing::RunCapturing([&] { return command(args); });
 }
 
 // Sweep 1: bt-sac with 5 contexts, seeds 0 and 1 finished (validation means 25 and 35, one and

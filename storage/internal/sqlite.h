@@ -105,6 +105,16 @@ class Connection {
   std::map<std::string, sqlite3_stmt*> cache_;
 };
 
+// Steps `st` to its end, calling row(st) -> Status for each row; stops at the first error.
+template <typename Fn>
+Status ForEachRow(Statement& st, Fn&& row) {
+  while (true) {
+    BTRL_ASSIGN_OR_RETURN(bool has, st.Step());
+    if (!has) return Status::Ok();
+    BTRL_RETURN_IF_ERROR(row(static_cast<const Statement&>(st)));
+  }
+}
+
 // BEGIN IMMEDIATE ... COMMIT. IMMEDIATE takes the write lock up front (waiting up to the busy
 // timeout), so a transaction never fails half-way because another writer got there first.
 // Destroying an uncommitted transaction rolls it back.

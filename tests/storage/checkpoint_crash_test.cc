@@ -20,16 +20,6 @@ constexpr int64_t kFirstRows = 1000;
 constexpr int64_t kBigRows = 200000;      // 12.2 MB of replay rows in the checkpoint being killed
 constexpr size_t kBigState = 2500000;     // a typical serialized trainer state
 
-// A database whose run 1 has one checkpoint (episode 20, replay rows [0, 1000)).
-void MakeBase(const std::string& db) {
-  auto store = ResultStore::Open(db);
-  ASSERT_TRUE(store.ok()) << store.status();
-  const int64_t sweep = *(*store)->CreateSweep("crash", "");
-  const int64_t run = *(*store)->FindOrCreateRun({sweep, "obstacle2d", "bt-sac", 5, 3, 0, 0, "{}"});
-  ASSERT_EQ(run, 1);
-  ASSERT_TRUE((*store)->CommitCheckpoint(run, FixtureCheckpoint(-1, 20, 0, kFirstRows, 256 * 1024)).ok());
-}
-
 // In a child: commits the checkpoint at episode 40 through the crash VFS armed as given.
 // Writes the WAL size at the commit's sync to `report_fd` when the commit returns. Exit: 0
 // committed, kCrashExitCode killed by the VFS, 3 the commit failed.
@@ -57,7 +47,7 @@ class CheckpointCrashTest : public ::testing::Test {
  protected:
   void SetUp() override {
     base_ = dir_.File("base.db");
-    MakeBase(base_);
+    ASSERT_NO_FATAL_FAILURE(MakeFixtureRun(base_, kFirstRows, 256 * 1024, 1000000));
   }
   // A fresh copy of the base database for one crash.
   std::string Copy(const std::string& name) {

@@ -9,6 +9,7 @@
 #include "services/cli/commands.h"
 #include "storage/result_reader.h"
 #include "storage/result_store.h"
+#include "storage/testing/capture.h"
 #include "storage/testing/checkpoint_fixture.h"
 
 namespace btrl::storage::testing {
@@ -42,14 +43,20 @@ std::optional<int> PollChild(int pid) {
   return Decode(status);
 }
 
+void MakeFixtureRun(const std::string& db, int64_t first_rows, size_t state_bytes, int64_t capacity) {
+  auto store = ResultStore::Open(db);
+  ASSERT_TRUE(store.ok()) << store.status();
+  const int64_t sweep = *(*store)->CreateSweep("fixture", "");
+  ASSERT_EQ(*(*store)->FindOrCreateRun({sweep, "obstacle2d", "bt-sac", 5, 3, 0, 0, "{}"}), 1);
+  ASSERT_TRUE((*store)->CommitCheckpoint(1, FixtureCheckpoint(-1, 20, 0, first_rows, state_bytes, capacity)).ok());
+}
+
 namespace {
 
 void Consistent(const std::string& db, int* episode_out) {
   // The same code path as `btrl db check --db <db>`: exit 0 only when everything checks out.
-  ::testing::internal::CaptureStdout();
-  const int check = cli::DbCommand({"check", "--db", db});
-  const std::string report = ::testing::internal::GetCapturedStdout();
-  ASSERT_EQ(check, 0) << report;
+  const CapturedRun check = RunCapturing([&] { return cli::DbCommand({"check", "--db", db}); });
+  ASSERT_EQ(check.code, 0) << check.out << check.err;
 
   auto store = ResultStore::Open(db);
   ASSERT_TRUE(store.ok()) << store.status();

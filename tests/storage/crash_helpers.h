@@ -5,6 +5,7 @@
 // Thread safety: test code, one thread.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -19,6 +20,10 @@ int ForkChild(const std::function<int()>& body);
 int WaitChild(int pid);
 // The same without blocking: nullopt while the child runs.
 std::optional<int> PollChild(int pid);
+
+// Creates `db` with sweep 1 and run 1 (obstacle2d bt-sac, 5 contexts, seed 0) holding one
+// fixture checkpoint at episode 20 with replay rows [0, first_rows).
+void MakeFixtureRun(const std::string& db, int64_t first_rows, size_t state_bytes, int64_t capacity);
 
 // Opens `db` after a writer died and checks with gtest assertions: `btrl db check` passes; the
 // newest checkpoint of run 1 verifies and is a fixture checkpoint (storage/testing); the replay

@@ -40,13 +40,7 @@ int WriteUntilKilled(const std::string& db, int fd) {
 TEST(KillDuringCheckpointTest, EveryKillLeavesTheNewestCommittedCheckpointResumable) {
   TempDir dir;
   const std::string db = dir.File("kill.db");
-  {
-    auto store = ResultStore::Open(db);
-    ASSERT_TRUE(store.ok()) << store.status();
-    const int64_t sweep = *(*store)->CreateSweep("kill", "");
-    ASSERT_EQ(*(*store)->FindOrCreateRun({sweep, "obstacle2d", "bt-sac", 5, 3, 0, 0, "{}"}), 1);
-    ASSERT_TRUE((*store)->CommitCheckpoint(1, FixtureCheckpoint(-1, 20, 0, 1000, kState, kCapacity)).ok());
-  }
+  ASSERT_NO_FATAL_FAILURE(MakeFixtureRun(db, 1000, kState, kCapacity));
   int episode = 20, mid_commit = 0;
   // Kill at these delays after a commit begins: some land inside it, some after it.
   for (const int delay_ms : {5, 120, 40, 400, 250, 900}) {

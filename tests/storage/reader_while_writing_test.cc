@@ -59,13 +59,7 @@ int BtrlQuery(const std::string& db, std::string* out) {
 TEST(ReaderWhileWritingTest, ReadersNeverSeeTornCheckpointsAndNeverStopTheWriter) {
   TempDir dir;
   const std::string db = dir.File("live.db");
-  {
-    auto store = ResultStore::Open(db);
-    ASSERT_TRUE(store.ok()) << store.status();
-    const int64_t sweep = *(*store)->CreateSweep("live", "");
-    ASSERT_EQ(*(*store)->FindOrCreateRun({sweep, "obstacle2d", "bt-sac", 5, 3, 0, 0, "{}"}), 1);
-    ASSERT_TRUE((*store)->CommitCheckpoint(1, FixtureCheckpoint(-1, 20, 0, kRowsPerCheckpoint, kState)).ok());
-  }
+  ASSERT_NO_FATAL_FAILURE(MakeFixtureRun(db, kRowsPerCheckpoint, kState, 1000000));
   const int pid = ForkChild([&] { return Write(db, 4.0); });
 
   auto reader = ResultReader::Open(db);
