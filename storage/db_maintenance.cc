@@ -48,18 +48,15 @@ void CheckContents(Connection& conn, DbCheckReport* r) {
   if (!r->is_btrl || r->schema_version != kSchemaVersion) return;  // columns may differ
 
   // Each checkpoint must verify (state CRC, replay rows present) and each replay chunk its CRC.
-  scan("SELECT run_id, episode, replay_rows, replay_capacity, state_bytes, state_crc32c, state "
-       "FROM checkpoints ORDER BY run_id, episode",
+  scan((std::string(internal::kCheckpointColumns) + " ORDER BY c.run_id, c.episode").c_str(),
        "checkpoints", [&](const Statement& st) -> Status {
-         BTRL_ASSIGN_OR_RETURN(std::string bad,
-                               internal::CheckpointProblem(conn, st.Int(0), static_cast<int>(st.Int(1)),
-                                                           st.Int(2), st.Int(3), st.Int(4), st.Int(5),
-                                                           st.Blob(6)));
+         const internal::CheckpointRow c = internal::CheckpointRowAt(st);
+         BTRL_ASSIGN_OR_RETURN(std::string bad, internal::CheckpointProblem(conn, c));
          if (bad.empty()) {
            ++r->checkpoints_verified;
          } else {
-           problem("checkpoint at episode " + std::to_string(st.Int(1)) + " of run " +
-                   std::to_string(st.Int(0)) + ": " + bad);
+           problem("checkpoint at episode " + std::to_string(c.episode) + " of run " +
+                   std::to_string(c.run) + ": " + bad);
          }
          return Status::Ok();
        });

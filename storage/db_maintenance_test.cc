@@ -53,6 +53,21 @@ TEST(DbMaintenanceTest, CheckOfAHealthyDatabaseIsOkWithVersionAndCounts) {
   EXPECT_TRUE(saw_episodes);
 }
 
+TEST(DbMaintenanceTest, FinishedRunsWithoutReplayLogsCheckOk) {
+  TempDir dir;
+  const std::string db = dir.File("done.db");
+  MakeDb(db, 2);
+  {
+    auto store = ResultStore::Open(db);
+    ASSERT_TRUE((*store)->FinishRun(1, {{0, {0.1, 0.1, 0.3}, 5.0, "success", 40}}).ok());
+  }
+  auto r = CheckDatabase(db);
+  ASSERT_TRUE(r.ok());
+  EXPECT_TRUE(r->ok()) << r->problems.front();
+  EXPECT_EQ(r->checkpoints_verified, 2);
+  EXPECT_EQ(r->replay_chunks_verified, 0);
+}
+
 TEST(DbMaintenanceTest, CheckReportsACorruptCheckpointBlob) {
   TempDir dir;
   const std::string db = dir.File("bad.db");

@@ -90,6 +90,13 @@ StatusOr<std::unique_ptr<ResultStore>> ResultStore::Open(const std::string& path
   BTRL_ASSIGN_OR_RETURN(internal::SchemaState state, internal::InspectSchema(*conn));
   BTRL_RETURN_IF_ERROR(internal::CheckWritable(state, path, kSchemaVersion));
 
+  // Migrations first, so the backup is of the file exactly as it was.
+  BTRL_ASSIGN_OR_RETURN(internal::MigrationReport m,
+                        internal::MigrateForward(*conn, state, Migrations()));
+  if (!m.backup_path.empty()) {
+    BTRL_LOG(INFO) << path << ": migrated schema " << m.from_version << " -> " << m.to_version
+                   << " (backup: " << m.backup_path << ")";
+  }
   BTRL_ASSIGN_OR_RETURN(std::string mode, conn->QueryText("PRAGMA journal_mode = WAL"));
   if (mode != "wal") return InternalError(path + ": could not switch to WAL (journal_mode " + mode + ")");
   // FULL: the WAL is synced at every commit, so a committed checkpoint also survives a power cut
@@ -98,19 +105,18 @@ StatusOr<std::unique_ptr<ResultStore>> ResultStore::Open(const std::string& path
   // instead of keeping its high-water size on disk.
   BTRL_RETURN_IF_ERROR(conn->Exec("PRAGMA synchronous = FULL; PRAGMA foreign_keys = ON; "
                                   "PRAGMA journal_size_limit = 16777216"));
-  BTRL_ASSIGN_OR_RETURN(internal::MigrationReport m,
-                        internal::MigrateForward(*conn, state, Migrations()));
-  if (!m.backup_path.empty()) {
-    BTRL_LOG(INFO) << path << ": migrated schema " << m.from_version << " -> " << m.to_version
-                   << " (backup: " << m.backup_path << ")";
-  }
   std::unique_ptr<ResultStore> store(new ResultStore(path, std::move(conn)));
   store->opened_from_version_ = m.from_version;
   store->migration_backup_ = m.backup_path;
   return store;
 }
 
-StatusOr<std::string> ResultStore::RunStatus(int64_t run) { return internal::RunStatus(*conn_, run); }
+StatusOr<std::string> ResultStore::RunStatusLocked(int64_t run) { return internal::RunStatus(*conn_, run); }
+
+StatusOr<std::string> ResultStore::RunStatus(int64_t run) {
+  std::lock_guard<std::mutex> lock(mu_);
+  return RunStatusLocked(run);
+}
 
 StatusOr<int64_t> ResultStore::CreateSweep(const std::string& name, const std::string& config_text) {
   std::lock_guard<std::mutex> lock(mu_);
@@ -194,7 +200,7 @@ Status ResultStore::SetContexts(int64_t run, ContextSetKind kind,
   }
   std::lock_guard<std::mutex> lock(mu_);
   BTRL_ASSIGN_OR_RETURN(Transaction txn, Transaction::Begin(*conn_));
-  BTRL_RETURN_IF_ERROR(RunStatus(run).status());
+  BTRL_RETURN_IF_ERROR(RunStatusLocked(run).status());
   std::vector<std::string> stored;
   {
     BTRL_ASSIGN_OR_RETURN(Statement st, conn_->Cached("SELECT values_json FROM contexts WHERE "
@@ -239,7 +245,7 @@ Status ResultStore::MarkRunStarted(int64_t run) {
                                       kNow + " WHERE id = ?1 AND status <> 'finished'"));
   BTRL_RETURN_IF_ERROR(st.Bind(1, run).Run());
   if (conn_->Changes() == 1) return Status::Ok();
-  BTRL_RETURN_IF_ERROR(RunStatus(run).status());
+  BTRL_RETURN_IF_ERROR(RunStatusLocked(run).status());
   return FailedPreconditionError(RunName(run) + " is already finished");
 }
 
@@ -251,7 +257,7 @@ Status ResultStore::MarkRunFailed(int64_t run, const std::string& error) {
                                       kNow + " WHERE id = ?1 AND status <> 'finished'"));
   BTRL_RETURN_IF_ERROR(st.Bind(1, run).BindText(2, error).Run());
   if (conn_->Changes() == 1) return Status::Ok();
-  BTRL_RETURN_IF_ERROR(RunStatus(run).status());
+  BTRL_RETURN_IF_ERROR(RunStatusLocked(run).status());
   return FailedPreconditionError(RunName(run) + " is already finished");
 }
 
@@ -265,7 +271,7 @@ Status ResultStore::CommitCheckpoint(int64_t run, const CheckpointWrite& w) {
   std::lock_guard<std::mutex> lock(mu_);
   {
     BTRL_ASSIGN_OR_RETURN(Transaction txn, Transaction::Begin(*conn_));
-    BTRL_ASSIGN_OR_RETURN(std::string status, RunStatus(run));
+    BTRL_ASSIGN_OR_RETURN(std::string status, RunStatusLocked(run));
     if (status == "finished") return FailedPreconditionError(RunName(run) + " is already finished");
     int prev_episode = -1;
     int64_t prev_rows = 0;
@@ -391,7 +397,7 @@ Status ResultStore::DiscardAfter(int64_t run, int first_episode) {
   if (first_episode < 0) return InvalidArgumentError("DiscardAfter: negative episode");
   std::lock_guard<std::mutex> lock(mu_);
   BTRL_ASSIGN_OR_RETURN(Transaction txn, Transaction::Begin(*conn_));
-  BTRL_ASSIGN_OR_RETURN(std::string status, RunStatus(run));
+  BTRL_ASSIGN_OR_RETURN(std::string status, RunStatusLocked(run));
   if (status == "finished") return FailedPreconditionError(RunName(run) + " is already finished");
   bool has_checkpoint = false;
   int64_t keep_rows = 0;
@@ -448,7 +454,7 @@ Status ResultStore::FinishRun(int64_t run, const std::vector<EvaluationRow>& eva
   }
   std::lock_guard<std::mutex> lock(mu_);
   BTRL_ASSIGN_OR_RETURN(Transaction txn, Transaction::Begin(*conn_));
-  BTRL_ASSIGN_OR_RETURN(std::string status, RunStatus(run));
+  BTRL_ASSIGN_OR_RETURN(std::string status, RunStatusLocked(run));
   if (status == "finished") return FailedPreconditionError(RunName(run) + " is already finished");
   BTRL_ASSIGN_OR_RETURN(Statement ins,
                         conn_->Cached("INSERT INTO evaluations (run_id, context_idx, context_json, "

@@ -75,6 +75,8 @@ class ResultStore {
   // values (or another count) for a stored set are refused, so a resumed run cannot silently
   // train on other contexts.
   Status SetContexts(int64_t run, ContextSetKind kind, const std::vector<std::vector<double>>& values);
+  // The run's status: "pending", "running", "finished" or "failed" (kNotFound for an unknown id).
+  StatusOr<std::string> RunStatus(int64_t run);
   // status 'running', attempts + 1, started_at = now, error cleared. Refuses a finished run.
   Status MarkRunStarted(int64_t run);
   // status 'failed', error, finished_at = now.
@@ -90,7 +92,8 @@ class ResultStore {
 
   // The newest checkpoint whose state passes its CRC-32C and whose live replay rows are all in
   // the replay log; a newest one that fails falls back to the previous one, with a warning in the
-  // log. nullopt when there is none.
+  // log. nullopt when there is none. For a finished run (its replay log is gone) only the state
+  // is verified: the checkpoint holds the final policy, not something to resume.
   StatusOr<std::optional<StoredCheckpoint>> LatestCheckpoint(int64_t run);
   // Replay rows [from_row, to_row) of a run, concatenated, each chunk verified against its
   // CRC-32C (kDataLoss on a mismatch or a missing row).
@@ -116,8 +119,8 @@ class ResultStore {
 
  private:
   ResultStore(std::string path, std::unique_ptr<internal::Connection> conn);
-  // Fails with kNotFound when the run does not exist; returns its status.
-  StatusOr<std::string> RunStatus(int64_t run);
+  // The unlocked versions for use inside a locked method.
+  StatusOr<std::string> RunStatusLocked(int64_t run);
   Status PruneCheckpoints(int64_t run);
 
   std::string path_;

@@ -308,6 +308,10 @@ TEST_F(ResultStoreTest, FinishRunStoresTheEvaluationAndDropsTheReplayLog) {
   EXPECT_EQ((*reader->Runs({.run = run_}))[0].status, "finished");
   EXPECT_EQ(Count(db_, "SELECT count(*) FROM replay_log"), 0);
   EXPECT_EQ(Count(db_, "SELECT count(*) FROM checkpoints"), 1) << "the final policy is kept";
+  auto final_policy = store_->LatestCheckpoint(run_);
+  ASSERT_TRUE(final_policy.ok() && final_policy->has_value()) << "its state still verifies";
+  EXPECT_EQ((*final_policy)->episode, 20);
+  EXPECT_EQ(*store_->RunStatus(run_), "finished");
   EXPECT_EQ(store_->FinishRun(run_, eval).code(), StatusCode::kFailedPrecondition);
   EXPECT_EQ(store_->MarkRunStarted(run_).code(), StatusCode::kFailedPrecondition);
   EXPECT_EQ(store_->CommitCheckpoint(run_, FixtureCheckpoint(20, 40, 60, 1, 10)).code(),

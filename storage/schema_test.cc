@@ -150,6 +150,31 @@ TEST(SchemaTest, SecondBackupOfTheSameVersionGetsAFreshName) {
   EXPECT_EQ(ReadFileBytes(db + ".v0.bak"), "an earlier backup");
 }
 
+// The real Open path: a btrl-stamped file at version 0 that already holds data (say an
+// interrupted hand-made setup) is backed up, then gets migration 1 on top.
+TEST(SchemaTest, WriterBacksUpANonEmptyOlderDatabaseBeforeMigrating) {
+  TempDir dir;
+  const std::string db = dir.File("v0.db");
+  RawExec(db, "CREATE TABLE notes (t TEXT); INSERT INTO notes VALUES ('keep me');"
+              "PRAGMA application_id = " + std::to_string(kApplicationId));
+  auto reader = ResultReader::Open(db);
+  ASSERT_FALSE(reader.ok());
+  EXPECT_NE(reader.status().message().find("schema version 0 is older than this btrl (1); run `btrl db migrate --db " + db),
+            std::string::npos) << reader.status();
+  {
+    auto store = ResultStore::Open(db);
+    ASSERT_TRUE(store.ok()) << store.status();
+    EXPECT_EQ((*store)->opened_from_version(), 0);
+    EXPECT_EQ((*store)->migration_backup(), db + ".v0.bak");
+  }
+  EXPECT_EQ(RawInt(db + ".v0.bak", "PRAGMA user_version"), 0);
+  EXPECT_EQ(RawInt(db + ".v0.bak", "SELECT count(*) FROM sqlite_schema"), 1) << "the backup is the old file";
+  EXPECT_EQ(RawInt(db + ".v0.bak", "SELECT count(*) FROM notes"), 1);
+  EXPECT_EQ(RawInt(db, "PRAGMA user_version"), kSchemaVersion);
+  EXPECT_EQ(RawInt(db, "SELECT count(*) FROM notes"), 1);
+  EXPECT_TRUE(ResultReader::Open(db).ok());
+}
+
 TEST(SchemaTest, NewerSchemaVersionIsRefusedByWriterAndReaderUntouched) {
   TempDir dir;
   const std::string db = dir.File("new.db");

@@ -6,6 +6,7 @@
 
 #include "services/cli/commands.h"
 #include "storage/result_store.h"
+#include "storage/schema.h"
 #include "storage/testing/capture.h"
 #include "storage/testing/checkpoint_fixture.h"
 #include "storage/testing/temp_dir.h"
@@ -97,6 +98,21 @@ TEST_F(DbCommandTest, MigrateSaysWhenThereIsNothingToDoAndRefusesNewerVersionsUn
   EXPECT_EQ(ReadFileBytes(db_), before);
   EXPECT_EQ(Db({"migrate", "--db", dir_.File("missing.db")}).code, 2);
   EXPECT_FALSE(std::filesystem::exists(dir_.File("missing.db")));
+}
+
+TEST_F(DbCommandTest, MigrateOfAnOlderDatabaseTakesABackupAndSaysWhere) {
+  const std::string old = dir_.File("old.db");
+  sqlite3* h = nullptr;
+  ASSERT_EQ(sqlite3_open(old.c_str(), &h), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(h, ("CREATE TABLE notes (t); PRAGMA application_id = " +
+                             std::to_string(storage::kApplicationId)).c_str(), nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(h);
+  Output o = Db({"migrate", "--db", old});
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_EQ(o.out, old + ": migrated schema version 0 -> 1 (backup: " + old + ".v0.bak)\n");
+  EXPECT_TRUE(std::filesystem::exists(old + ".v0.bak"));
+  EXPECT_EQ(Db({"check", "--db", old}).code, 0);
 }
 
 TEST_F(DbCommandTest, UnknownActionIsBadInput) {

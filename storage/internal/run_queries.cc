@@ -14,26 +14,29 @@ StatusOr<std::string> RunStatus(Connection& conn, int64_t run) {
   return st.Text(0);
 }
 
-StatusOr<std::string> CheckpointProblem(Connection& conn, int64_t run, int episode,
-                                        int64_t replay_rows, int64_t replay_capacity,
-                                        int64_t state_bytes, int64_t state_crc,
-                                        std::string_view state) {
-  if (static_cast<int64_t>(state.size()) != state_bytes) {
-    return "its state has " + std::to_string(state.size()) + " bytes, " +
-           std::to_string(state_bytes) + " were written";
+CheckpointRow CheckpointRowAt(const Statement& st) {
+  return {st.Int(0), static_cast<int>(st.Int(1)), st.Int(2), st.Int(3), st.Int(4),
+          static_cast<uint32_t>(st.Int(5)), st.Blob(6), st.Int(7) != 0};
+}
+
+StatusOr<std::string> CheckpointProblem(Connection& conn, const CheckpointRow& c) {
+  if (static_cast<int64_t>(c.state.size()) != c.state_bytes) {
+    return "its state has " + std::to_string(c.state.size()) + " bytes, " +
+           std::to_string(c.state_bytes) + " were written";
   }
-  if (Crc32c(state) != static_cast<uint32_t>(state_crc)) return std::string("its state fails its CRC-32C");
-  const int64_t lo = std::max<int64_t>(0, replay_rows - replay_capacity);
+  if (Crc32c(c.state) != c.state_crc) return std::string("its state fails its CRC-32C");
+  if (c.run_finished) return std::string();
+  const int64_t lo = std::max<int64_t>(0, c.replay_rows - c.replay_capacity);
   BTRL_ASSIGN_OR_RETURN(Statement st,
                         conn.Cached("SELECT COALESCE(SUM(MIN(first_row + num_rows, ?3) - "
                                     "MAX(first_row, ?2)), 0) FROM replay_log WHERE run_id = ?1 "
                                     "AND first_row < ?3 AND first_row + num_rows > ?2"));
-  st.Bind(1, run).Bind(2, lo).Bind(3, replay_rows);
+  st.Bind(1, c.run).Bind(2, lo).Bind(3, c.replay_rows);
   BTRL_ASSIGN_OR_RETURN(bool row, st.Step());
   const int64_t covered = row ? st.Int(0) : 0;
-  if (covered != replay_rows - lo) {
+  if (covered != c.replay_rows - lo) {
     return "the replay log holds " + std::to_string(covered) + " of its " +
-           std::to_string(replay_rows - lo) + " live rows";
+           std::to_string(c.replay_rows - lo) + " live rows";
   }
   return std::string();
 }
@@ -41,25 +44,17 @@ StatusOr<std::string> CheckpointProblem(Connection& conn, int64_t run, int episo
 StatusOr<std::optional<StoredCheckpoint>> LatestVerifiedCheckpoint(Connection& conn, int64_t run) {
   BTRL_RETURN_IF_ERROR(RunStatus(conn, run).status());
   // Newest first; the state blob is read only for the candidates actually checked.
-  BTRL_ASSIGN_OR_RETURN(Statement st,
-                        conn.Cached("SELECT episode, replay_rows, replay_capacity, state_bytes, "
-                                    "state_crc32c, state FROM checkpoints WHERE run_id = ?1 "
-                                    "ORDER BY episode DESC"));
+  BTRL_ASSIGN_OR_RETURN(Statement st, conn.Cached(std::string(kCheckpointColumns) +
+                                                  " WHERE c.run_id = ?1 ORDER BY c.episode DESC"));
   st.Bind(1, run);
   while (true) {
     BTRL_ASSIGN_OR_RETURN(bool row, st.Step());
     if (!row) return std::optional<StoredCheckpoint>();
-    StoredCheckpoint c;
-    c.episode = static_cast<int>(st.Int(0));
-    c.replay_rows = st.Int(1);
-    c.replay_capacity = st.Int(2);
-    const std::string_view state = st.Blob(5);
-    BTRL_ASSIGN_OR_RETURN(std::string problem,
-                          CheckpointProblem(conn, run, c.episode, c.replay_rows, c.replay_capacity,
-                                            st.Int(3), st.Int(4), state));
+    const CheckpointRow c = CheckpointRowAt(st);
+    BTRL_ASSIGN_OR_RETURN(std::string problem, CheckpointProblem(conn, c));
     if (problem.empty()) {
-      c.state.assign(state.data(), state.size());
-      return std::optional<StoredCheckpoint>(std::move(c));
+      return std::optional<StoredCheckpoint>(
+          StoredCheckpoint{c.episode, std::string(c.state), c.replay_rows, c.replay_capacity});
     }
     BTRL_LOG(WARNING) << conn.path() << ": checkpoint at episode " << c.episode << " of run " << run
                       << " is unusable (" << problem << "); falling back to an older one";
