@@ -2,4 +2,5 @@
 # loop (no transport); cli/ is the `btrl` command.
 add_subdirectory(config)
 add_subdirectory(train)
+add_subdirectory(runner)
 add_subdirectory(cli)
