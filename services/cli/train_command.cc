@@ -12,7 +12,13 @@
 #include "services/cli/commands.h"
 #include "services/cli/flags.h"
 #include "core/rl/sac_learner.h"
+#include "services/config/sweep_config.h"
+#include "services/runner/recorded_run.h"
+#include "services/runner/run_options.h"
 #include "services/train/trainer.h"
+#include "services/train/trainer_checkpoint.h"
+#include "storage/result_reader.h"
+#include "storage/result_store.h"
 
 namespace btrl::cli {
 namespace {
@@ -29,9 +35,10 @@ std::string Num(double v) {
 // Prints results as they come, in text or JSON lines, and progress on stderr.
 class Printer : public train::TrainerObserver {
  public:
-  Printer(bool jsonl, int total_episodes, int progress_every)
+  // first_episode: episodes already done (a resumed run), for the speed figures.
+  Printer(bool jsonl, int total_episodes, int progress_every, int first_episode)
       : jsonl_(jsonl), total_(total_episodes), progress_every_(progress_every),
-        start_(std::chrono::steady_clock::now()) {}
+        first_(first_episode), start_(std::chrono::steady_clock::now()) {}
 
   void OnEpisode(const train::EpisodeRecord& e) override {
     if (progress_every_ <= 0 || (e.episode + 1) % progress_every_ != 0) return;
@@ -39,7 +46,7 @@ class Printer : public train::TrainerObserver {
     std::fprintf(stderr,
                  "[%5d/%d] %.1f episodes/s  transitions %lld  gradient steps %lld  last curve %s  "
                  "%.1f s\n",
-                 e.episode + 1, total_, (e.episode + 1) / secs, static_cast<long long>(e.env_steps),
+                 e.episode + 1, total_, (e.episode + 1 - first_) / secs, static_cast<long long>(e.env_steps),
                  static_cast<long long>(e.gradient_steps),
                  last_curve_.empty() ? "-" : last_curve_.c_str(), secs);
   }
@@ -99,7 +106,7 @@ class Printer : public train::TrainerObserver {
 
  private:
   bool jsonl_;
-  int total_, progress_every_;
+  int total_, progress_every_, first_;
   std::chrono::steady_clock::time_point start_;
   std::string last_curve_;
 };
@@ -123,6 +130,45 @@ Status WriteCsvs(const std::string& dir, const train::Trainer& t, const Evaluati
   return Status::Ok();
 }
 
+std::string SeedsJson(const train::Trainer& t) {
+  const train::SeedPlan& s = t.seeds();
+  std::ostringstream os;
+  os << "{\"seed\":" << t.options().seed << ",\"contexts\":" << s.contexts << ",\"init\":" << s.init
+     << ",\"episodes\":" << s.episodes << ",\"explore\":" << s.explore << ",\"replay\":" << s.replay
+     << ",\"update\":" << s.update << "}";
+  return os.str();
+}
+
+// The unfinished runs of `db` trained with exactly these options (same key, seed and
+// fingerprint; the episode count may differ), newest first.
+StatusOr<std::vector<int64_t>> MatchingUnfinishedRuns(const std::string& db, const train::TrainOptions& o) {
+  std::vector<int64_t> out;
+  if (!std::filesystem::exists(db)) return out;
+  BTRL_ASSIGN_OR_RETURN(auto reader, storage::ResultReader::Open(db));
+  storage::RunFilter f;
+  f.task = o.task.name;
+  f.method = std::string(train::MethodName(o.method));
+  f.num_contexts = o.num_contexts;
+  f.num_actions = o.task.num_actions;
+  BTRL_ASSIGN_OR_RETURN(auto runs, reader->Runs(f));
+  BTRL_ASSIGN_OR_RETURN(auto sweeps, reader->Sweeps());
+  const std::string want = train::OptionsFingerprint(o);
+  for (auto it = runs.rbegin(); it != runs.rend(); ++it) {
+    if (it->status == "finished" || it->record.seed != o.seed) continue;
+    for (const storage::SweepInfo& sw : sweeps) {
+      if (sw.id != it->record.sweep_id) continue;
+      auto cfg = config::SweepConfigFromText(sw.config_text, "sweep " + std::to_string(sw.id));
+      if (!cfg.ok()) break;
+      config::RunSpec spec{it->record.task, it->record.method, it->record.num_contexts,
+                           it->record.num_actions, it->record.seed_index, it->record.seed};
+      auto theirs = runner::TrainOptionsFor(cfg->config, spec);
+      if (theirs.ok() && train::OptionsFingerprint(*theirs) == want) out.push_back(it->id);
+      break;
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 int Fail(const std::string& command, const std::string& message, int code) {
@@ -133,8 +179,10 @@ int Fail(const std::string& command, const std::string& message, int code) {
 int TrainCommand(const std::vector<std::string>& args) {
   train::TrainOptions o;
   std::string method = "bt-sac", format = "text", out_dir, hidden = "256,256";
-  int progress = 100;
-  bool help = false;
+  int progress = 100, checkpoint_every = 100;
+  std::string db;
+  int64_t run_id = 0;
+  bool help = false, resume = false;
   Flags f("train");
   f.String("task", &o.task.name, "task: obstacle2d | obstacle2d-forbidden");
   f.String("method", &method, "bt-sac (step-based, the paper's) | bt-sac-episode | sac (flat)");
@@ -156,6 +204,10 @@ int TrainCommand(const std::vector<std::string>& args) {
   f.String("format", &format, "stdout format: text | jsonl");
   f.String("out", &out_dir, "also write curve.csv and evaluation.csv into this directory");
   f.Int("progress-every", &progress, "episodes between progress lines on stderr (0: none)");
+  f.String("db", &db, "record the run (episodes, curve, checkpoints, evaluation) in this SQLite file");
+  f.Int("checkpoint-every", &checkpoint_every, "with --db: training episodes between checkpoints");
+  f.Bool("resume", &resume, "with --db: continue the newest unfinished run with these options");
+  f.Int64("run", &run_id, "with --db --resume: continue this run id (its options must match)");
   f.Bool("help", &help, "print this help");
   if (Status s = f.Parse(args); !s.ok()) return Fail("train", s.message(), 2);
   if (help) {
@@ -177,9 +229,63 @@ int TrainCommand(const std::vector<std::string>& args) {
     o.hidden.push_back(static_cast<int64_t>(w));
   }
 
-  auto trainer = train::Trainer::Create(o);
-  if (!trainer.ok()) return Fail("train", trainer.status().message(), 2);
-  train::Trainer& t = **trainer;
+  if (db.empty() && (resume || run_id != 0 || f.Given("checkpoint-every"))) {
+    return Fail("train", "--resume, --run and --checkpoint-every need --db", 2);
+  }
+  if (run_id != 0 && !resume) return Fail("train", "--run needs --resume", 2);
+  if (checkpoint_every < 1) return Fail("train", "--checkpoint-every must be >= 1", 2);
+
+  // With --db the trainer lives in a RecordedRun (restored from its checkpoint when resuming).
+  std::unique_ptr<storage::ResultStore> store;
+  std::unique_ptr<runner::RecordedRun> recorded;
+  std::unique_ptr<train::Trainer> plain;
+  if (!db.empty()) {
+    if (Status s = o.Validate(); !s.ok()) return Fail("train", s.message(), 2);
+    auto candidates = MatchingUnfinishedRuns(db, o);
+    if (!candidates.ok()) return Fail("train", candidates.status().message(), 2);
+    if (resume) {
+      if (run_id == 0) {
+        if (candidates->empty()) {
+          return Fail("train", "nothing to resume: " + db + " has no unfinished run with these options "
+                               "(see `btrl query runs --db " + db + "`)", 2);
+        }
+        run_id = candidates->front();
+      }
+    } else if (!candidates->empty()) {
+      std::fprintf(stderr, "btrl train: note: run %lld in %s has the same options and is unfinished; "
+                   "--resume continues it. Starting a new run.\n",
+                   static_cast<long long>(candidates->front()), db.c_str());
+    }
+    auto opened = storage::ResultStore::Open(db, {.create_if_missing = !resume});
+    if (!opened.ok()) return Fail("train", opened.status().message(), 2);
+    store = std::move(*opened);
+    if (!resume) {
+      auto probe = train::Trainer::Create(o);
+      if (!probe.ok()) return Fail("train", probe.status().message(), 2);
+      const std::string config_text = config::ToText(runner::SweepConfigFor(o, checkpoint_every));
+      auto sweep = store->CreateSweep("btrl train", config_text);
+      if (!sweep.ok()) return Fail("train", sweep.status().message(), 1);
+      storage::RunRecord rec{*sweep, o.task.name, std::string(train::MethodName(o.method)), o.num_contexts,
+                             o.task.num_actions, 0, o.seed, SeedsJson(**probe)};
+      auto run = store->FindOrCreateRun(rec);
+      if (!run.ok()) return Fail("train", run.status().message(), 1);
+      run_id = *run;
+    }
+    runner::RecordedRunOptions ro;
+    ro.checkpoint_every = checkpoint_every;
+    auto rr = runner::RecordedRun::Open(store.get(), run_id, o, ro);
+    if (!rr.ok()) return Fail("train", rr.status().message(), rr.status().code() == StatusCode::kNotFound ? 2 : 1);
+    recorded = std::move(*rr);
+    std::fprintf(stderr, "btrl train: run %lld in %s%s\n", static_cast<long long>(run_id), db.c_str(),
+                 recorded->resumed_from() > 0
+                     ? (" resumed at episode " + std::to_string(recorded->resumed_from())).c_str()
+                     : "");
+  } else {
+    auto trainer = train::Trainer::Create(o);
+    if (!trainer.ok()) return Fail("train", trainer.status().message(), 2);
+    plain = std::move(*trainer);
+  }
+  train::Trainer& t = recorded ? recorded->trainer() : *plain;
   const bool jsonl = format == "jsonl";
   const train::SeedPlan& seeds = t.seeds();
   if (!jsonl) {
@@ -198,17 +304,25 @@ int TrainCommand(const std::vector<std::string>& args) {
                   tasks::FormatContext(t.task().context_space(), t.training_contexts()[i]).c_str());
     }
   }
-  Printer printer(jsonl, o.episodes, progress);
-  if (Status s = t.TrainAll(&printer); !s.ok()) return Fail("train", s.message(), 1);
-  const double train_secs = printer.Elapsed();
-  auto eval = t.Evaluate(t.validation_contexts());
+  const int first_episode = t.episodes_done();
+  Printer printer(jsonl, o.episodes, progress, first_episode);
+  for (const CurvePoint& p : t.curve()) printer.OnCurvePoint(p);  // restored from a checkpoint
+  StatusOr<Evaluation> eval = Evaluation{};
+  if (recorded) {
+    eval = recorded->Run(&printer);
+  } else if (Status s = t.TrainAll(&printer); s.ok()) {
+    eval = t.Evaluate(t.validation_contexts());
+  } else {
+    eval = s;
+  }
   if (!eval.ok()) return Fail("train", eval.status().message(), 1);
+  const double train_secs = printer.Elapsed();
   printer.PrintEvaluation(t.task(), *eval);
   printer.PrintSummary(*eval, t.curve());
   std::fprintf(stderr, "trained %d episodes (%lld transitions, %lld gradient steps) in %.1f s: %.1f episodes/s\n",
-               t.episodes_done(), static_cast<long long>(t.env_steps()),
+               t.episodes_done() - first_episode, static_cast<long long>(t.env_steps()),
                static_cast<long long>(t.learner().num_updates()), train_secs,
-               t.episodes_done() / std::max(train_secs, 1e-9));
+               (t.episodes_done() - first_episode) / std::max(train_secs, 1e-9));
   if (!out_dir.empty()) {
     if (Status s = WriteCsvs(out_dir, t, *eval); !s.ok()) return Fail("train", s.message(), 1);
   }
