@@ -178,17 +178,11 @@ int BenchCommand(const std::vector<std::string>& args) {
   std::string sections = "gemm,sac,rollout,replay";
   int sac_steps = 300;
   double seconds = 3.0;
-  bool help = false;
   Flags f("bench");
   f.String("sections", &sections, "comma-separated: gemm, sac, rollout, replay");
   f.Int("sac-steps", &sac_steps, "explicit-learner updates per round (3 rounds; autograd gets half)");
   f.Double("seconds", &seconds, "duration of the gemm and rollout measurements");
-  f.Bool("help", &help, "print this help");
-  if (Status s = f.Parse(args); !s.ok()) return Fail("bench", s.message(), 2);
-  if (help) {
-    std::fputs(f.Usage().c_str(), stdout);
-    return 0;
-  }
+  if (auto exit_code = f.ParseCommandLine(args)) return *exit_code;
   std::set<std::string> want;
   std::stringstream ss(sections);
   for (std::string s; std::getline(ss, s, ',');) {

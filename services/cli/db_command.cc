@@ -64,21 +64,14 @@ int Migrate(const std::string& db) {
 
 int DbCommand(const std::vector<std::string>& args) {
   std::string db = "btrl.db", to;
-  bool help = false;
-  Flags f("db");
+  Flags f("db", std::string("db <") + kActions + "> [flags]\n"
+                 "  check    integrity check, schema version, row counts, checkpoint checksums "
+                 "(exit 0 only if all is ok)\n"
+                 "  backup   consistent copy with SQLite's online backup API (safe while a run writes)\n"
+                 "  migrate  back up, then migrate the schema forward to this btrl's version");
   f.String("db", &db, "the results database");
   f.String("to", &to, "backup: the new file to write (must not exist)");
-  f.Bool("help", &help, "print this help");
-  if (Status s = f.Parse(args); !s.ok()) return Fail("db", s.message(), 2);
-  if (help) {
-    std::printf("btrl db <%s> [flags]\n"
-                "  check    integrity check, schema version, row counts, checkpoint checksums "
-                "(exit 0 only if all is ok)\n"
-                "  backup   consistent copy with SQLite's online backup API (safe while a run writes)\n"
-                "  migrate  back up, then migrate the schema forward to this btrl's version\n%s",
-                kActions, f.Usage().c_str());
-    return 0;
-  }
+  if (auto exit_code = f.ParseCommandLine(args)) return *exit_code;
   if (f.positional().size() != 1) return Fail("db", std::string("say what to do: ") + kActions, 2);
   const std::string& action = f.positional()[0];
   if (action == "check") return Check(db);

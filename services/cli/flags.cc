@@ -1,7 +1,9 @@
 #include "services/cli/flags.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <sstream>
 
@@ -29,6 +31,23 @@ bool ParseDouble(const std::string& s, double* out) {
 }
 
 }  // namespace
+
+Flags::Flags(std::string command, std::string synopsis)
+    : command_(std::move(command)), synopsis_(std::move(synopsis)) {
+  Bool("help", &help_, "print this help");
+}
+
+std::optional<int> Flags::ParseCommandLine(const std::vector<std::string>& args) {
+  if (Status s = Parse(args); !s.ok()) {
+    std::fprintf(stderr, "btrl %s: error: %s\n", command_.c_str(), s.message().c_str());
+    return 2;
+  }
+  if (help_) {
+    std::fputs(Usage().c_str(), stdout);
+    return 0;
+  }
+  return std::nullopt;
+}
 
 void Flags::String(const std::string& name, std::string* out, std::string help) {
   specs_[name] = {Kind::kString, out, std::move(help), *out};
@@ -128,13 +147,15 @@ Status Flags::Parse(const std::vector<std::string>& args) {
 
 std::string Flags::Usage() const {
   std::ostringstream os;
-  os << "usage: btrl " << command_ << " [flags]\n";
-  for (const std::string& name : order_) {
+  os << "usage: btrl " << (synopsis_.empty() ? command_ + " [flags]" : synopsis_) << "\n";
+  std::vector<std::string> names = order_;
+  std::rotate(names.begin(), names.begin() + 1, names.end());  // --help (registered first) last
+  for (const std::string& name : names) {
     const Spec& s = specs_.at(name);
     os << "  --" << name;
     if (s.kind != Kind::kBool) os << " VALUE";
     os << "\n      " << s.help;
-    if (!s.default_text.empty()) os << " (default: " << s.default_text << ")";
+    if (!s.default_text.empty() && s.kind != Kind::kBool) os << " (default: " << s.default_text << ")";
     os << "\n";
   }
   return os.str();

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,7 +17,9 @@ namespace btrl::cli {
 
 class Flags {
  public:
-  explicit Flags(std::string command) : command_(std::move(command)) {}
+  // Every command gets --help. `synopsis` replaces "<command> [flags]" in the usage's first line
+  // (it may span lines, e.g. to list subcommands).
+  explicit Flags(std::string command, std::string synopsis = {});
 
   void String(const std::string& name, std::string* out, std::string help);
   void Int(const std::string& name, int* out, std::string help);
@@ -26,6 +29,10 @@ class Flags {
 
   // argv excludes the program and subcommand names. Positional arguments are collected.
   Status Parse(const std::vector<std::string>& args);
+  // Parse for a command's main: nullopt to go on, or the exit code to return at once — 0 after
+  // printing the usage for --help, 2 after printing "btrl <command>: error: <what>" for bad flags.
+  std::optional<int> ParseCommandLine(const std::vector<std::string>& args);
+  bool help_requested() const { return help_; }
   const std::vector<std::string>& positional() const { return positional_; }
   // True when the flag appeared on the command line.
   bool Given(const std::string& name) const { return given_.count(name) > 0; }
@@ -42,7 +49,8 @@ class Flags {
   };
   Status Set(const std::string& name, Spec& spec, const std::string& value);
 
-  std::string command_;
+  std::string command_, synopsis_;
+  bool help_ = false;
   std::map<std::string, Spec> specs_;
   std::vector<std::string> order_;
   std::vector<std::string> positional_;

@@ -168,8 +168,7 @@ int QueryCommand(const std::vector<std::string>& args) {
   std::string db = "btrl.db", format = "table", task, method;
   int64_t sweep = 0, run = 0;
   int contexts = 0, k = 0, seed = 0;
-  bool help = false;
-  Flags f("query");
+  Flags f("query", std::string("query <") + kKinds + "> [flags]");
   f.String("db", &db, "the results database (read-only; never created)");
   f.Int64("sweep", &sweep, "only this sweep id");
   f.String("task", &task, "only this task (obstacle2d, obstacle2d-forbidden)");
@@ -179,12 +178,7 @@ int QueryCommand(const std::vector<std::string>& args) {
   f.Int("seed", &seed, "only this seed index");
   f.Int64("run", &run, "only this run id");
   f.String("format", &format, "table | csv | json | markdown");
-  f.Bool("help", &help, "print this help");
-  if (Status s = f.Parse(args); !s.ok()) return Fail("query", s.message(), 2);
-  if (help) {
-    std::printf("btrl query <%s>\n%s", kKinds, f.Usage().c_str());
-    return 0;
-  }
+  if (auto exit_code = f.ParseCommandLine(args)) return *exit_code;
   if (f.positional().size() != 1) {
     return Fail("query", std::string("say what to query: ") + kKinds, 2);
   }
@@ -226,16 +220,10 @@ int QueryCommand(const std::vector<std::string>& args) {
 
 int SqlCommand(const std::vector<std::string>& args) {
   std::string db = "btrl.db", format = "table";
-  bool help = false;
-  Flags f("sql");
+  Flags f("sql", "sql [flags] \"SELECT ...\"   (one read-only statement)");
   f.String("db", &db, "the results database (opened read-only)");
   f.String("format", &format, "table | csv | json | markdown");
-  f.Bool("help", &help, "print this help");
-  if (Status s = f.Parse(args); !s.ok()) return Fail("sql", s.message(), 2);
-  if (help) {
-    std::printf("btrl sql [flags] \"SELECT ...\"   (one read-only statement)\n%s", f.Usage().c_str());
-    return 0;
-  }
+  if (auto exit_code = f.ParseCommandLine(args)) return *exit_code;
   if (f.positional().size() != 1) return Fail("sql", "give one SQL statement (quote it)", 2);
   auto fmt = storage::ParseTableFormat(format);
   if (!fmt.ok()) return FailWith("sql", fmt.status());

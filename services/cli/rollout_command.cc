@@ -69,7 +69,7 @@ class TraceObserver : public bt::ActionObserver {
 int RolloutCommand(const std::vector<std::string>& args) {
   sim::TaskOptions task_options;
   std::string context_text, theta_text;
-  bool csv = false, help = false;
+  bool csv = false;
   Flags f("rollout");
   f.String("task", &task_options.name, "task: obstacle2d | obstacle2d-forbidden");
   f.Int("K", &task_options.num_actions, "parameterized MoveRelative actions in the tree (3..6)");
@@ -77,12 +77,7 @@ int RolloutCommand(const std::vector<std::string>& args) {
   f.String("context", &context_text, "the context, comma-separated (obstacle2d: h_o,w_o,x_o)");
   f.String("theta", &theta_text, "all parameterized ANs' values in order, e.g. 1.dx,1.dz,2.dx,...");
   f.Bool("csv", &csv, "print the way-points as CSV (step,x,z,d,reward,an) instead of the trace");
-  f.Bool("help", &help, "print this help");
-  if (Status s = f.Parse(args); !s.ok()) return Fail("rollout", s.message(), 2);
-  if (help) {
-    std::fputs(f.Usage().c_str(), stdout);
-    return 0;
-  }
+  if (auto exit_code = f.ParseCommandLine(args)) return *exit_code;
   auto task = sim::MakeTask(task_options);
   if (!task.ok()) return Fail("rollout", task.status().message(), 2);
   const bt::ParameterSpace& space = (*task)->tree().parameter_space();

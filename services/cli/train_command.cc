@@ -182,7 +182,7 @@ int TrainCommand(const std::vector<std::string>& args) {
   int progress = 100, checkpoint_every = 100;
   std::string db;
   int64_t run_id = 0;
-  bool help = false, resume = false;
+  bool resume = false;
   Flags f("train");
   f.String("task", &o.task.name, "task: obstacle2d | obstacle2d-forbidden");
   f.String("method", &method, "bt-sac (step-based, the paper's) | bt-sac-episode | sac (flat)");
@@ -208,12 +208,7 @@ int TrainCommand(const std::vector<std::string>& args) {
   f.Int("checkpoint-every", &checkpoint_every, "with --db: training episodes between checkpoints");
   f.Bool("resume", &resume, "with --db: continue the newest unfinished run with these options");
   f.Int64("run", &run_id, "with --db --resume: continue this run id (its options must match)");
-  f.Bool("help", &help, "print this help");
-  if (Status s = f.Parse(args); !s.ok()) return Fail("train", s.message(), 2);
-  if (help) {
-    std::fputs(f.Usage().c_str(), stdout);
-    return 0;
-  }
+  if (auto exit_code = f.ParseCommandLine(args)) return *exit_code;
   if (!f.positional().empty()) return Fail("train", "unexpected argument '" + f.positional()[0] + "'", 2);
   if (format != "text" && format != "jsonl") {
     return Fail("train", "--format must be text or jsonl, got '" + format + "'", 2);
