@@ -11,6 +11,9 @@ int TrainCommand(const std::vector<std::string>& args);
 int RolloutCommand(const std::vector<std::string>& args);
 int BenchCommand(const std::vector<std::string>& args);
 
+// btrl config FILE: validates a sweep config and lists the runs it expands into.
+int ConfigCommand(const std::vector<std::string>& args);
+
 // Prints "btrl <command>: error: <message>" on stderr and returns `code`.
 int Fail(const std::string& command, const std::string& message, int code);
 

@@ -4,6 +4,7 @@
 # Usage: cli_e2e.sh path/to/btrl
 set -uo pipefail
 BTRL="$1"
+SRC="$(cd "$(dirname "$0")/../.." && pwd)"
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 fails=0
@@ -84,6 +85,25 @@ expect_error "flat sac on the forbidden task" 2 "obstacle2d only" -- "$BTRL" tra
 printf '<root BTCPP_format="4"><BehaviorTree ID="T"><Sequence><MoveRelativ dx="1"/></Sequence></BehaviorTree></root>' >"$T/bad.xml"
 expect_error "malformed tree file" 2 "bad.xml:1" -- "$BTRL" rollout --tree "$T/bad.xml" --context 0.2,0.1,0.4
 expect_error "unknown command" 2 "unknown command 'trian'" -- "$BTRL" trian
+printf 'task: "obstacle2d"\nmethods: ["bt-sac", "ppo"]\nnum_contexts: [5]\n' >"$T/bad_method.pbtxt"
+expect_error "sweep config: bad method" 2 "methods\[1\]: 'ppo' is not a method" -- "$BTRL" config "$T/bad_method.pbtxt"
+printf 'task: "obstacle2d"\nnum_contexts: [5\n' >"$T/bad_syntax.pbtxt"
+expect_error "sweep config: syntax error" 2 "bad_syntax.pbtxt:3:1" -- "$BTRL" config "$T/bad_syntax.pbtxt"
+expect_error "nothing to resume" 2 "nothing to resume" -- "$BTRL" train "${TINY[@]}" --db "$T/none.db" --resume
+expect_error "resume needs a database" 2 "need --db" -- "$BTRL" train --resume
+"$BTRL" train "${TINY[@]}" --db "$T/one.db" >/dev/null 2>&1
+expect_error "unknown run id" 2 "run 42" -- "$BTRL" train "${TINY[@]}" --db "$T/one.db" --resume --run 42
+expect_error "query an unknown run" 2 "run 42 does not exist" -- "$BTRL" query curves --db "$T/one.db" --run 42
+printf 'not a database at all, just some bytes that are long enough to look like a header......' >"$T/junk.db"
+cp "$T/junk.db" "$T/junk.orig"
+expect_error "a corrupted file" 1 "is not a btrl results database" -- "$BTRL" query runs --db "$T/junk.db"
+cmp -s "$T/junk.db" "$T/junk.orig" && pass "the corrupted file is untouched" || fail "the corrupted file changed"
+"$BTRL" config "$SRC/deploy/configs/table1.pbtxt" >"$T/table1.out" 2>&1
+if grep -q "ok, 100 runs" "$T/table1.out"; then
+  pass "the Table 1 sweep config expands into 100 runs"
+else
+  fail "table1.pbtxt"
+fi
 
 # Bench runs end to end at tiny budgets (its figures are for `btrl bench`, not for tests).
 if "$BTRL" bench --seconds 0.2 --sac-steps 6 >"$T/bench.out" 2>&1 &&
