@@ -318,6 +318,11 @@ int TrainCommand(const std::vector<std::string>& args) {
                t.episodes_done() - first_episode, static_cast<long long>(t.env_steps()),
                static_cast<long long>(t.learner().num_updates()), train_secs,
                (t.episodes_done() - first_episode) / std::max(train_secs, 1e-9));
+  if (recorded) {
+    std::fprintf(stderr, "storage: %d checkpoints + final evaluation in %.3f s = %.2f%% of the run's %.1f s\n",
+                 recorded->checkpoints_written(), recorded->storage_seconds(),
+                 100.0 * recorded->storage_seconds() / std::max(printer.Elapsed(), 1e-9), printer.Elapsed());
+  }
   if (!out_dir.empty()) {
     if (Status s = WriteCsvs(out_dir, t, *eval); !s.ok()) return Fail("train", s.message(), 1);
   }

@@ -90,6 +90,7 @@ StatusOr<std::unique_ptr<RecordedRun>> RecordedRun::Open(storage::ResultStore* s
 }
 
 Status RecordedRun::Checkpoint() {
+  const auto start = std::chrono::steady_clock::now();
   train::Trainer& t = *trainer_;
   const checkpoint::TrainerCheckpoint c = train::CaptureCheckpoint(t);
   storage::CheckpointWrite w;
@@ -108,6 +109,8 @@ Status RecordedRun::Checkpoint() {
   Status s = store_->CommitCheckpoint(run_id_, w);
   if (!s.ok()) return s.WithContext("checkpoint at episode " + std::to_string(w.episode));
   replay_committed_ = rb.total_added();
+  ++checkpoints_written_;
+  storage_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return Status::Ok();
 }
 
@@ -150,7 +153,9 @@ StatusOr<train::Evaluation> RecordedRun::Run(train::TrainerObserver* observer) {
   for (const train::ContextResult& c : eval->contexts) {
     rows.push_back({c.index, c.context, c.episode_return, std::string(tasks::OutcomeName(c.outcome)), c.steps});
   }
+  const auto start = std::chrono::steady_clock::now();
   if (Status s = store_->FinishRun(run_id_, rows); !s.ok()) return Fail(s);
+  storage_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return eval;
 }
 

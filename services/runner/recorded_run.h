@@ -38,6 +38,10 @@ class RecordedRun {
   int64_t run_id() const { return run_id_; }
   // Episodes already done when Open returned (0 for a fresh run).
   int resumed_from() const { return resumed_from_; }
+  // Wall time spent writing to the database (checkpoints and the final evaluation), and the
+  // number of checkpoints written, since Open.
+  double storage_seconds() const { return storage_seconds_; }
+  int checkpoints_written() const { return checkpoints_written_; }
 
   // Trains the remaining episodes with checkpoints, evaluates on the validation contexts and
   // finishes the run. `observer` (may be null) also hears every episode and curve point. On an
@@ -62,6 +66,8 @@ class RecordedRun {
   std::unique_ptr<Recorder> recorder_;
   int resumed_from_ = 0;
   int64_t replay_committed_ = 0;  // replay rows already in the replay log
+  double storage_seconds_ = 0;
+  int checkpoints_written_ = 0;
 };
 
 // "<host>/<pid>".

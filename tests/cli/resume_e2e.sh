@@ -10,7 +10,32 @@ trap 'rm -rf "$T"; [ -n "${pid:-}" ] && kill -9 "$pid" 2>/dev/null' EXIT
 RUN=(--contexts 3 --episodes 600 --validation 4 --progress-every 0 --checkpoint-every 25)
 fail() { echo "FAIL $1"; exit 1; }
 
-"$BTRL" train --db "$T/straight.db" "${RUN[@]}" >/dev/null 2>"$T/straight.err" || fail "uninterrupted run: $(cat "$T/straight.err")"
+# The uninterrupted run, with readers querying in a loop while it writes: every query succeeds,
+# and every snapshot is whole — the episode rows end exactly at the newest checkpoint (rows are
+# committed with checkpoints, in one transaction).
+"$BTRL" train --db "$T/straight.db" "${RUN[@]}" >/dev/null 2>"$T/straight.err" &
+pid=$!
+queries=0
+while kill -0 "$pid" 2>/dev/null; do
+  if [ -f "$T/straight.db" ]; then
+    if "$BTRL" query runs --db "$T/straight.db" --format csv >"$T/q.csv" 2>"$T/q.err"; then
+      row=$(awk -F, 'NR == 2 { print $11 "," $12 }' "$T/q.csv")
+      eps=${row%,*}; cp=${row#*,}
+      if [ -n "$cp" ] && [ "$eps" != "$cp" ] && [ "$eps" != "600" ]; then
+        fail "a reader saw $eps episode rows with the newest checkpoint at $cp"
+      fi
+      queries=$((queries + 1))
+    elif ! grep -q "does not exist\|not a btrl results database\|no such table" "$T/q.err"; then
+      fail "a reader failed while the run wrote: $(cat "$T/q.err")"
+    fi
+    "$BTRL" query curves --db "$T/straight.db" --format json >/dev/null 2>&1 || true
+  fi
+  sleep 0.02
+done
+wait "$pid" || fail "the writer failed while readers ran: $(cat "$T/straight.err")"
+pid=
+[ "$queries" -ge 5 ] || fail "only $queries reader queries ran"
+echo "ok   $queries reader queries ran while the run wrote; all consistent, the writer never failed"
 
 # Kill after the first checkpoint, at a random point (seeded by $RANDOM, printed for a re-run).
 "$BTRL" train --db "$T/killed.db" "${RUN[@]}" >/dev/null 2>"$T/killed.err" &
