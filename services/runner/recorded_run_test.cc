@@ -7,6 +7,7 @@
 
 #include "services/config/sweep_config.h"
 #include "services/runner/run_options.h"
+#include "services/train/testing/tiny_options.h"
 #include "services/train/trainer_checkpoint.h"
 #include "storage/result_reader.h"
 
@@ -14,15 +15,7 @@ namespace btrl::runner {
 namespace {
 
 train::TrainOptions Tiny() {
-  train::TrainOptions o;
-  o.num_contexts = 3;
-  o.episodes = 50;
-  o.eval_every = 10;
-  o.num_validation = 4;
-  o.batch_size = 32;
-  o.hidden = {32, 32};
-  o.learning_starts = 20;
-  return o;
+  return train::testing::TinyOptions(train::Method::kBtSac, /*episodes=*/50, /*eval_every=*/10);
 }
 
 class RecordedRunTest : public testing::Test {

@@ -3,22 +3,12 @@
 #include <gtest/gtest.h>
 
 #include "core/rl/replay_buffer.h"
+#include "services/train/testing/tiny_options.h"
 
 namespace btrl::train {
 namespace {
 
-TrainOptions Small(Method m) {
-  TrainOptions o;
-  o.method = m;
-  o.num_contexts = 4;
-  o.episodes = 60;
-  o.eval_every = 10;
-  o.num_validation = 5;
-  o.batch_size = 32;
-  o.hidden = {32, 32};
-  o.learning_starts = 20;
-  return o;
-}
+TrainOptions Small(Method m) { return testing::TinyOptions(m, /*episodes=*/60, /*eval_every=*/10); }
 
 // Trains to `stop`, checkpoints, restores into a fresh trainer and finishes there; the curve and
 // the validation evaluation must equal an uninterrupted run's exactly.

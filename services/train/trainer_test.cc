@@ -3,22 +3,12 @@
 #include <gtest/gtest.h>
 
 #include "core/rl/sac_learner.h"
+#include "services/train/testing/tiny_options.h"
 
 namespace btrl::train {
 namespace {
 
-TrainOptions Tiny(Method m) {
-  TrainOptions o;
-  o.method = m;
-  o.num_contexts = 3;
-  o.episodes = 40;
-  o.eval_every = 20;
-  o.num_validation = 4;
-  o.batch_size = 32;
-  o.hidden = {32, 32};
-  o.learning_starts = 20;
-  return o;
-}
+TrainOptions Tiny(Method m) { return testing::TinyOptions(m); }
 
 struct Result {
   std::vector<CurvePoint> curve;

@@ -10,6 +10,7 @@
 #include "services/config/sweep_config.h"
 #include "services/runner/recorded_run.h"
 #include "services/runner/run_options.h"
+#include "services/train/testing/tiny_options.h"
 #include "storage/result_reader.h"
 #include "storage/testing/capture.h"
 #include "storage/testing/temp_dir.h"
@@ -22,14 +23,8 @@ namespace {
 namespace st = storage::testing;
 
 train::TrainOptions Tiny() {
-  train::TrainOptions o;
-  o.num_contexts = 3;
-  o.episodes = 60;
-  o.eval_every = 10;
-  o.num_validation = 4;
-  o.batch_size = 32;
-  o.hidden = {64, 64};
-  o.learning_starts = 20;
+  train::TrainOptions o = train::testing::TinyOptions(train::Method::kBtSac, /*episodes=*/60, /*eval_every=*/10);
+  o.hidden = {64, 64};  // a state large enough that the crash lands inside its WAL frames
   return o;
 }
 

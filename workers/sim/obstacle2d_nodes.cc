@@ -79,15 +79,17 @@ class MoveTo final : public bt::StatefulActionNode {
   LinearMotion motion_;
 };
 
-class NotColliding final : public bt::ConditionNode {
+// A condition on the world that fails the tree and names the episode's outcome when it is false.
+template <bool (Obstacle2dWorld::*kViolated)() const, tasks::Outcome kOutcome>
+class WorldCondition final : public bt::ConditionNode {
  public:
-  NotColliding(const bt::NodeInit&, Obstacle2dWorld& world) : world_(world) {}
+  WorldCondition(const bt::NodeInit&, Obstacle2dWorld& world) : world_(world) {}
   static bt::PortList ProvidedPorts() { return {}; }
 
  protected:
   bt::NodeStatus Check() override {
-    if (!world_.colliding()) return bt::NodeStatus::kSuccess;
-    world_.MarkFailure(tasks::Outcome::kCollision);
+    if (!(world_.*kViolated)()) return bt::NodeStatus::kSuccess;
+    world_.MarkFailure(kOutcome);
     return bt::NodeStatus::kFailure;
   }
 
@@ -95,21 +97,9 @@ class NotColliding final : public bt::ConditionNode {
   Obstacle2dWorld& world_;
 };
 
-class NotInForbiddenRegion final : public bt::ConditionNode {
- public:
-  NotInForbiddenRegion(const bt::NodeInit&, Obstacle2dWorld& world) : world_(world) {}
-  static bt::PortList ProvidedPorts() { return {}; }
-
- protected:
-  bt::NodeStatus Check() override {
-    if (!world_.in_forbidden_region()) return bt::NodeStatus::kSuccess;
-    world_.MarkFailure(tasks::Outcome::kForbidden);
-    return bt::NodeStatus::kFailure;
-  }
-
- private:
-  Obstacle2dWorld& world_;
-};
+using NotColliding = WorldCondition<&Obstacle2dWorld::colliding, tasks::Outcome::kCollision>;
+using NotInForbiddenRegion =
+    WorldCondition<&Obstacle2dWorld::in_forbidden_region, tasks::Outcome::kForbidden>;
 
 }  // namespace
 
