@@ -31,6 +31,7 @@ include(cmake/btrl_helpers.cmake)
 
 # Imported targets are directory-scoped: find packages used by several modules here.
 find_package(Torch REQUIRED)
+find_package(tinyxml2 REQUIRED)
 
 # Dependency order: each module may only use the ones added before it.
 add_subdirectory(core/common)

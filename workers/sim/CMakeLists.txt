@@ -18,4 +18,5 @@ target_link_libraries(btrl_sim PUBLIC btrl_rollout btrl_bt btrl_tasks btrl_commo
 
 btrl_test(NAME sim_test
   SOURCES obstacle_scene_test.cc obstacle2d_episode_test.cc flat_obstacle2d_env_test.cc
-  LIBS btrl_sim)
+          builtin_trees_test.cc
+  LIBS btrl_sim tinyxml2::tinyxml2)
