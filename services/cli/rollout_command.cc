@@ -114,7 +114,9 @@ int RolloutCommand(const std::vector<std::string>& args) {
   }
 
   auto world_base = (*task)->NewWorld();
-  auto* world = static_cast<sim::Obstacle2dWorld*>(world_base.get());
+  // The trace (way-points, distances) is the obstacle2d world's; other worlds would need theirs.
+  auto* world = dynamic_cast<sim::Obstacle2dWorld*>(world_base.get());
+  if (world == nullptr) return Fail("rollout", "rollout traces exist for the obstacle2d tasks only", 2);
   world->set_record_trace(true);
   if (Status s = world->Reset(*context); !s.ok()) return Fail("rollout", s.message(), 2);
   rollout::FixedThetaSource source(space, theta);
