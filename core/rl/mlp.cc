@@ -24,23 +24,6 @@ void MlpTape::ViewHeadOf(const MlpTape& full, int64_t rows) {
   output = full.output.narrow(0, 0, rows);
 }
 
-void MlpTape::GatherHiddenRowsOf(const MlpTape& full, const at::Tensor& rows) {
-  const int64_t n = rows.numel();
-  batch = n;
-  gathered.resize(full.hidden.size());
-  hidden.resize(full.hidden.size());
-  for (size_t l = 0; l < full.hidden.size(); ++l) {
-    const at::Tensor& src = full.hidden[l];
-    if (!gathered[l].defined() || gathered[l].size(0) < src.size(0) || gathered[l].size(1) != src.size(1)) {
-      gathered[l] = at::empty({src.size(0), src.size(1)}, at::kFloat);
-    }
-    hidden[l] = gathered[l].narrow(0, 0, n);
-    at::index_select_out(hidden[l], src, 0, rows);
-  }
-  input = at::Tensor();
-  output = at::Tensor();
-}
-
 int64_t Mlp::NumParams(const std::vector<int64_t>& sizes) {
   int64_t total = 0;
   for (size_t l = 0; l + 1 < sizes.size(); ++l) total += sizes[l] * sizes[l + 1] + sizes[l + 1];

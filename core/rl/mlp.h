@@ -25,17 +25,12 @@ struct MlpTape {
   // Makes this tape view the first `rows` rows of `full` (part of a batched forward pass), keeping
   // this tape's own backward buffers so repeated calls do not allocate.
   void ViewHeadOf(const MlpTape& full, int64_t rows);
-  // Makes this tape hold the hidden activations of `full` at the given rows (int64 indices), in
-  // this tape's own buffers (sized for full.batch rows, so repeated calls do not allocate). Enough
-  // for a Backward with WeightGrads::kSkip; input and output are not gathered.
-  void GatherHiddenRowsOf(const MlpTape& full, const at::Tensor& rows);
 
   int64_t batch = 0;
   at::Tensor input;                 // [B, in] (a reference to the caller's tensor, not a copy)
   std::vector<at::Tensor> hidden;   // post-ReLU activations of each hidden layer, [B, h_l]
   at::Tensor output;                // [B, out]
   std::vector<at::Tensor> scratch;  // backward buffers (gradients w.r.t. each hidden layer)
-  std::vector<at::Tensor> gathered;  // GatherHiddenRowsOf's storage
 };
 
 class Mlp {

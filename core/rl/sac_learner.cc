@@ -88,8 +88,7 @@ void SacLearner::EnsureWorkspace(int64_t batch) {
   critic_in_pi_ = at::empty({batch, obs + act}, at::kFloat);
   for (int k = 0; k < 2; ++k) {
     dq_[k] = at::empty({batch, 1}, at::kFloat);
-    dq_pi_[k] = at::full({batch, 1}, -1.0f / static_cast<float>(batch), at::kFloat);
-    min_rows_[k] = at::empty({batch}, at::kLong);
+    dq_pi_[k] = at::empty({batch, 1}, at::kFloat);
     d_action_[k] = at::empty({batch, act}, at::kFloat);
   }
   d_head_ = at::empty({batch, 2 * act}, at::kFloat);
@@ -113,8 +112,7 @@ int64_t SacLearner::UpdateFlops(int64_t batch) const {
   f += 2 * critics_[0]->ForwardFlops(batch);                         // Q(s, a)
   f += 2 * critics_[0]->BackwardFlops(batch, WG::kWrite, 0);         // critic weights
   f += 2 * critics_[0]->ForwardFlops(batch);                         // Q(s, a_pi)
-  f += critics_[0]->BackwardFlops(batch, WG::kSkip, a);              // dQ/da_pi, frozen critics,
-                                                                     // each on its argmin rows
+  f += 2 * critics_[0]->BackwardFlops(batch, WG::kSkip, a);          // dQ/da_pi, frozen critics
   f += actor_->BackwardFlops(batch, WG::kWrite, 0);                  // actor weights
   return f;
 }
@@ -230,41 +228,35 @@ StatusOr<SacUpdateStats> SacLearner::Update(const SacBatch& batch, Rng& rng) {
   for (int k = 0; k < 2; ++k) critics_[k]->Forward(critic_in_pi_, &pi_tape_[k]);
   const float* q1 = pi_tape_[0].output.data_ptr<float>();
   const float* q2 = pi_tape_[1].output.data_ptr<float>();
-  // min_k Q_k sends each row's gradient to one critic only, so each critic back-propagates just
-  // the rows where it is the smaller (about half the batch each: half the GEMM work).
-  int64_t* rows[2] = {min_rows_[0].data_ptr<int64_t>(), min_rows_[1].data_ptr<int64_t>()};
-  int64_t n_rows[2] = {0, 0};
+  float* dq1 = dq_pi_[0].data_ptr<float>();
+  float* dq2 = dq_pi_[1].data_ptr<float>();
   double actor_loss = 0, mean_q = 0;
   for (int64_t r = 0; r < B; ++r) {
-    const int k = q1[r] <= q2[r] ? 0 : 1;  // torch.min picks the first index on ties
-    const float qmin = k == 0 ? q1[r] : q2[r];
+    const bool first = q1[r] <= q2[r];  // torch.min picks the first index on ties
+    const float qmin = first ? q1[r] : q2[r];
     actor_loss += alpha * logp[r] - qmin;
     mean_q += qmin;
-    rows[k][n_rows[k]++] = r;
+    dq1[r] = first ? -inv_b : 0.0f;
+    dq2[r] = first ? 0.0f : -inv_b;
   }
   stats.actor_loss = static_cast<float>(actor_loss / static_cast<double>(B));
   stats.mean_q = static_cast<float>(mean_q / static_cast<double>(B));
   if (!std::isfinite(stats.actor_loss)) {
     return InternalError("non-finite actor loss at gradient step " + std::to_string(num_updates_ + 1));
   }
-  float* da_all = d_action_[0].data_ptr<float>();  // dL/da_pi for every row
   for (int k = 0; k < 2; ++k) {
-    const int64_t n = n_rows[k];
-    if (n == 0) continue;
-    min_tape_[k].GatherHiddenRowsOf(pi_tape_[k], min_rows_[k].narrow(0, 0, n));
-    at::Tensor d_sub = d_action_[1].narrow(0, 0, n);  // scratch: this critic's rows, compacted
-    critics_[k]->Backward(&min_tape_[k], dq_pi_[k].narrow(0, 0, n), Mlp::WeightGrads::kSkip, &d_sub,
-                          O, O + A);
-    const float* ds = d_sub.data_ptr<float>();
-    for (int64_t i = 0; i < n; ++i) {
-      for (int64_t j = 0; j < A; ++j) da_all[rows[k][i] * A + j] = ds[i * A + j];
-    }
+    critics_[k]->Backward(&pi_tape_[k], dq_pi_[k], Mlp::WeightGrads::kSkip, &d_action_[k], O, O + A);
   }
+  const float* da1 = d_action_[0].data_ptr<float>();
+  const float* da2 = d_action_[1].data_ptr<float>();
   float* dh = d_head_.data_ptr<float>();
+  float dl_da[16];
+  BTRL_CHECK_LE(A, 16);
   for (int64_t r = 0; r < B; ++r) {
+    for (int64_t j = 0; j < A; ++j) dl_da[j] = da1[r * A + j] + da2[r * A + j];
     float* d_mu = dh + r * 2 * A;
     float* d_ls = d_mu + A;
-    SquashedGaussianBackward(ls + r * A, eps + r * A, act_pi + r * A, da_all + r * A, alpha * inv_b,
+    SquashedGaussianBackward(ls + r * A, eps + r * A, act_pi + r * A, dl_da, alpha * inv_b,
                              static_cast<int>(A), d_mu, d_ls);
     for (int64_t j = 0; j < A; ++j) d_ls[j] *= ls_pass[r * A + j];
   }

@@ -126,8 +126,6 @@ class SacLearner {
   at::Tensor eps_, sampled_action_, log_std_, log_std_pass_, logp_;
   at::Tensor critic_in_, critic_in_next_, critic_in_pi_;
   at::Tensor dq_[2], dq_pi_[2], d_action_[2], d_head_;
-  at::Tensor min_rows_[2];  // rows where critic k gives the smaller Q(s, a_pi), int64
-  MlpTape min_tape_[2];     // critic k's hidden activations at those rows
   at::Tensor act_obs_;
   std::vector<float> target_scratch_;
 };
