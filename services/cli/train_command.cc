@@ -201,6 +201,7 @@ int TrainCommand(const std::vector<std::string>& args) {
   f.Double("gamma", &o.gamma, "discount");
   f.Double("tau", &o.tau, "Polyak coefficient");
   f.String("hidden", &hidden, "hidden layer widths of actor and critics");
+  f.Bool("one-hot-index", &o.one_hot_index, "bt-sac: observe the AN index one-hot instead of as a scalar");
   f.String("format", &format, "stdout format: text | jsonl");
   f.String("out", &out_dir, "also write curve.csv and evaluation.csv into this directory");
   f.Int("progress-every", &progress, "episodes between progress lines on stderr (0: none)");

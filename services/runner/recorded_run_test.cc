@@ -146,6 +146,7 @@ TEST(RunOptionsTest, FlagsRoundTripThroughTheOneCellSweep) {
   train::TrainOptions o = Tiny();
   o.seed = 7;
   o.reward_scale = 0.02;
+  o.one_hot_index = true;
   auto loaded = config::SweepConfigFromText(config::ToText(SweepConfigFor(o, 25)), "flags");
   ASSERT_TRUE(loaded.ok()) << loaded.status();
   auto back = TrainOptionsFor(loaded->config, RunSpecFor(o));

@@ -10,6 +10,7 @@ StatusOr<train::TrainOptions> TrainOptionsFor(const config::SweepConfig& c,
   o.task.tree_file = c.tree_file();
   BTRL_ASSIGN_OR_RETURN(o.method, train::ParseMethod(spec.method));
   o.num_contexts = spec.num_contexts;
+  o.one_hot_index = c.one_hot_index();
   o.seed = spec.seed;
   o.episodes = c.episodes();
   o.eval_every = c.evaluation().eval_every();
@@ -54,6 +55,7 @@ config::SweepConfig SweepConfigFor(const train::TrainOptions& o, int checkpoint_
   for (int64_t h : o.hidden) s->add_hidden(h);
   if (o.reward_scale > 0) s->set_reward_scale(o.reward_scale);
   c.set_checkpoint_every(checkpoint_every);
+  if (o.one_hot_index) c.set_one_hot_index(true);
   return c;
 }
 

@@ -121,8 +121,9 @@ StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const TrainOptions& options) 
   switch (options.method) {
     case Method::kBtSac:
       impl.world = t->task_->NewWorld();
-      impl.step_source = std::make_unique<rollout::StepBasedSource>(params, space.size(),
-                                                                    impl.world->state_dim());
+      impl.step_source = std::make_unique<rollout::StepBasedSource>(
+          params, space.size(), impl.world->state_dim(),
+          options.one_hot_index ? rollout::IndexEncoding::kOneHot : rollout::IndexEncoding::kScalar);
       t->obs_dim_ = impl.step_source->obs_dim();
       t->action_dim_ = impl.step_source->action_dim();
       break;

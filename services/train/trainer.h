@@ -44,6 +44,7 @@ inline constexpr uint64_t kValidationSeed = 20250520;
 struct TrainOptions {
   sim::TaskOptions task;      // task name, K, optional tree file
   Method method = Method::kBtSac;
+  bool one_hot_index = false; // bt-sac: AN index i one-hot instead of a scalar (SPEC.md §2.1)
   int num_contexts = 20;      // training contexts, Latin hypercube
   int64_t seed = 0;           // every random stream of the run derives from it
   int episodes = 2000;        // training episodes

@@ -55,7 +55,7 @@ std::string OptionsFingerprint(const TrainOptions& o) {
   std::ostringstream os;
   os.precision(17);
   os << "task=" << o.task.name << ";K=" << o.task.num_actions << ";tree=" << o.task.tree_file
-     << ";method=" << MethodName(o.method) << ";contexts=" << o.num_contexts << ";seed=" << o.seed
+     << ";method=" << MethodName(o.method) << (o.one_hot_index ? ";index=one-hot" : "") << ";contexts=" << o.num_contexts << ";seed=" << o.seed
      << ";eval_every=" << o.eval_every << ";validation=" << o.num_validation
      << ";validation_seed=" << o.validation_seed << ";lr=" << o.learning_rate
      << ";batch=" << o.batch_size << ";buffer=" << o.buffer_size

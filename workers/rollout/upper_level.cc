@@ -7,11 +7,14 @@
 
 namespace btrl::rollout {
 
-StepBasedSource::StepBasedSource(const bt::ParameterSpace& space, int context_dim, int state_dim)
+StepBasedSource::StepBasedSource(const bt::ParameterSpace& space, int context_dim, int state_dim,
+                                 IndexEncoding encoding)
     : space_(space),
       context_dim_(context_dim),
       state_dim_(state_dim),
-      obs_dim_(ObsDim(context_dim, state_dim)),
+      encoding_(encoding),
+      index_dim_(encoding == IndexEncoding::kOneHot ? space.size() : 1),
+      obs_dim_(ObsDim(context_dim, space.size(), state_dim, encoding)),
       action_(space.max_components()) {}
 
 void StepBasedSource::BeginEpisode(EpisodeWorld* world, Policy* policy, TransitionSink* sink) {
@@ -27,8 +30,12 @@ void StepBasedSource::Observe(int an_index, std::vector<float>* obs) const {
   obs->resize(obs_dim_);
   const tasks::Context& c = world_->context();
   for (int k = 0; k < context_dim_; ++k) (*obs)[k] = static_cast<float>(c[k]);
-  (*obs)[context_dim_] = static_cast<float>(an_index);
-  world_->State(std::span<float>(obs->data() + context_dim_ + 1, state_dim_));
+  if (encoding_ == IndexEncoding::kOneHot) {
+    for (int k = 0; k < index_dim_; ++k) (*obs)[context_dim_ + k] = k + 1 == an_index ? 1.0f : 0.0f;
+  } else {
+    (*obs)[context_dim_] = static_cast<float>(an_index);
+  }
+  world_->State(std::span<float>(obs->data() + context_dim_ + index_dim_, state_dim_));
 }
 
 Status StepBasedSource::SelectParameters(const bt::ParameterizedAction& an, std::span<double> theta) {

@@ -53,12 +53,21 @@ class TransitionSink {
   virtual Status Accept(const Transition& t) = 0;
 };
 
+// How the upper-level observation encodes the AN index i (SPEC.md §2.1).
+enum class IndexEncoding {
+  kScalar,  // one value i = 1..n, as in the paper
+  kOneHot,  // n values, 1 at position i - 1 (all zero for "no next AN")
+};
+
 class StepBasedSource : public bt::ParameterSource {
  public:
-  // The observation is [c (context dim), i (1 value), x (state dim)].
-  StepBasedSource(const bt::ParameterSpace& space, int context_dim, int state_dim);
+  // The observation is [c (context dim), i (1 value, or n one-hot), x (state dim)].
+  StepBasedSource(const bt::ParameterSpace& space, int context_dim, int state_dim,
+                  IndexEncoding encoding = IndexEncoding::kScalar);
 
-  static int ObsDim(int context_dim, int state_dim) { return context_dim + 1 + state_dim; }
+  static int ObsDim(int context_dim, int num_actions, int state_dim, IndexEncoding encoding) {
+    return context_dim + (encoding == IndexEncoding::kOneHot ? num_actions : 1) + state_dim;
+  }
   int obs_dim() const { return obs_dim_; }
   int action_dim() const { return space_.max_components(); }
 
@@ -76,7 +85,9 @@ class StepBasedSource : public bt::ParameterSource {
   void Observe(int an_index, std::vector<float>* obs) const;
 
   const bt::ParameterSpace& space_;
-  int context_dim_, state_dim_, obs_dim_;
+  int context_dim_, state_dim_;
+  IndexEncoding encoding_;
+  int index_dim_, obs_dim_;
   EpisodeWorld* world_ = nullptr;
   Policy* policy_ = nullptr;
   TransitionSink* sink_ = nullptr;

@@ -184,5 +184,27 @@ TEST(Obstacle2dEpisodeTest, StepBasedTransitionsSplitTheReturnByAction) {
   EXPECT_NEAR(tr[2].reward, r3 + 30.0 * (200 - steps), 1e-9);
 }
 
+TEST(Obstacle2dEpisodeTest, OneHotIndexObservationsMarkTheRunningAction) {
+  auto task = MakeTask({.name = "obstacle2d"});
+  ASSERT_TRUE(task.ok());
+  auto world = (*task)->NewWorld();
+  ASSERT_TRUE(world->Reset(kContext).ok());
+  rollout::StepBasedSource source((*task)->tree().parameter_space(), 3, 2, rollout::IndexEncoding::kOneHot);
+  EXPECT_EQ(source.obs_dim(), 3 + 3 + 2);
+  ScriptedPolicy policy({{0.5f, 0.5f}, {0.75f, 0.0f}, {0.25f, -0.5f}});
+  source.BeginEpisode(world.get(), &policy);
+  auto inst = (*task)->tree().Instantiate({.host = world.get(), .params = &source, .clock = &world->clock()});
+  ASSERT_TRUE(inst.ok());
+  ASSERT_TRUE(rollout::RunEpisode(**inst, *world).ok());
+  ASSERT_TRUE(source.EndEpisode().ok());
+  EXPECT_EQ(policy.observations[0], (std::vector<float>{0.2f, 0.1f, 0.4f, 1, 0, 0, 0.0f, 0.05f}));
+  EXPECT_EQ(std::vector<float>(policy.observations[2].begin() + 3, policy.observations[2].begin() + 6),
+            (std::vector<float>{0, 0, 1}));
+  // After the last AN there is no next one: all zeros.
+  EXPECT_EQ(std::vector<float>(source.transitions()[2].next_obs.begin() + 3,
+                               source.transitions()[2].next_obs.begin() + 6),
+            (std::vector<float>{0, 0, 0}));
+}
+
 }  // namespace
 }  // namespace btrl::sim
