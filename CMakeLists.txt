@@ -39,10 +39,17 @@ add_subdirectory(core/bt)
 add_subdirectory(core/tasks)
 add_subdirectory(core/rl)
 add_subdirectory(idl)
-add_subdirectory(workers)
+add_subdirectory(workers/rollout)
+add_subdirectory(workers/sim)
 add_subdirectory(storage)
-add_subdirectory(scheduler)
-add_subdirectory(services)
+add_subdirectory(services/config)
+add_subdirectory(services/train)      # btrl_run_setup (no LibTorch), btrl_train
+add_subdirectory(services/common)     # the Fast DDS adapter
+add_subdirectory(workers/app)         # btrl worker
+add_subdirectory(services/learner)    # btrl learner
+add_subdirectory(scheduler)           # sweep policy (pure) + btrl scheduler
+add_subdirectory(services/runner)
+add_subdirectory(services/cli)
 if(BTRL_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

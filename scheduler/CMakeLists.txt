@@ -1,1 +1,9 @@
-# (filled in by later modules)
+# scheduler/policy: the sweep scheduler's pure parts (run progress and commits, placement), no DDS,
+# no SQLite. scheduler/app: `btrl scheduler`, the DDS process and single database writer.
+add_library(btrl_scheduler_policy policy/run_progress.cc policy/placement.cc)
+target_link_libraries(btrl_scheduler_policy PUBLIC btrl_common)
+btrl_test(NAME scheduler_policy_test SOURCES policy/run_progress_test.cc LIBS btrl_scheduler_policy)
+
+add_library(btrl_scheduler app/scheduler_service.cc)
+target_link_libraries(btrl_scheduler PUBLIC btrl_scheduler_policy btrl_run_setup btrl_storage btrl_config
+  btrl_dds btrl_proto btrl_common)

@@ -2,3 +2,4 @@
 add_subdirectory(cli)
 add_subdirectory(storage)
 add_subdirectory(runner)
+add_subdirectory(service)

@@ -26,10 +26,12 @@ RngLabel::RngLabel(std::string_view s) {
 }
 
 Rng::Rng(uint64_t seed) : seed_(seed) {
-  uint64_t z = seed;
+  // SplitMix64 as its authors define it: the k-th word is the finaliser applied to
+  // seed + k * golden_gamma (Mix adds one gamma before finalising).
+  uint64_t state = seed;
   for (auto& w : s_) {
-    z = RngLabel::Mix(z);
-    w = z;
+    w = RngLabel::Mix(state);
+    state += 0x9e3779b97f4a7c15ULL;
   }
   // xoshiro's all-zero state is a fixed point; SplitMix64 cannot produce four zeros, but be explicit.
   if ((s_[0] | s_[1] | s_[2] | s_[3]) == 0) s_[0] = 1;

@@ -22,7 +22,8 @@ class RngLabel {
   RngLabel(std::string_view s);  // NOLINT
   RngLabel(const char* s) : RngLabel(std::string_view(s)) {}  // NOLINT
   uint64_t hash() const { return hash_; }
-  static uint64_t Mix(uint64_t z);  // SplitMix64 finaliser
+  // SplitMix64 next(): adds the golden gamma 0x9e3779b97f4a7c15 to z, then finalises.
+  static uint64_t Mix(uint64_t z);
 
  private:
   uint64_t hash_;
@@ -32,7 +33,8 @@ class Rng {
  public:
   using State = std::array<uint64_t, 4>;
 
-  // A stream from a 64-bit seed (expanded with SplitMix64).
+  // A stream from a 64-bit seed: the four state words are the first four outputs of SplitMix64
+  // seeded with `seed` (the seeding xoshiro256**'s authors recommend).
   explicit Rng(uint64_t seed = 0);
 
   // A child stream: depends only on this stream's *seed identity* (not on how many numbers were

@@ -16,8 +16,19 @@ TEST(RngTest, SameSeedGivesSameSequence) {
 TEST(RngTest, SequenceIsPinnedAcrossBuilds) {
   // Pinned so a change to the generator or its seeding (which would silently change every recorded
   // run) fails loudly.
+  // The values were computed outside btrl (a 20-line Python transcription of the published
+  // SplitMix64 and xoshiro256** reference code): SplitMix64(0) starts e220a8397b1dcdaf, the
+  // constant every SplitMix64 implementation prints first.
   Rng r(0);
-  EXPECT_EQ(r.NextU64(), 0x1a70a846bd9cc2a9ULL);
+  const Rng::State s = r.Save();
+  EXPECT_EQ(s[0], 0xe220a8397b1dcdafULL);
+  EXPECT_EQ(s[1], 0x6e789e6aa1b965f4ULL);
+  EXPECT_EQ(s[2], 0x06c45d188009454fULL);
+  EXPECT_EQ(s[3], 0xf88bb8a8724c81ecULL);
+  EXPECT_EQ(r.NextU64(), 0x99ec5f36cb75f2b4ULL);
+  EXPECT_EQ(r.NextU64(), 0xbf6e1f784956452aULL);
+  Rng r42(42);
+  EXPECT_EQ(r42.NextU64(), 0x15780b2e0c2ec716ULL);
 }
 
 TEST(RngTest, DeriveDependsOnLabelsNotOnDrawsFromParent) {

@@ -71,7 +71,7 @@ SacLearner::SacLearner(const SacOptions& options, uint64_t init_seed) : options_
   critic_adam_ = std::make_unique<Adam>(critic_params_, critic_grads_, adam);
   ent_adam_.options = adam;
   log_ent_coef_ = static_cast<float>(std::log(options_.init_ent_coef));
-  act_obs_ = at::empty({1, obs}, at::kFloat);
+  dl_da_.resize(act);
 }
 
 void SacLearner::EnsureWorkspace(int64_t batch) {
@@ -117,34 +117,13 @@ int64_t SacLearner::UpdateFlops(int64_t batch) const {
   return f;
 }
 
-Status SacLearner::Act(std::span<const float> obs, bool deterministic, Rng* rng,
-                       std::span<float> action) {
-  const int a = options_.action_dim;
-  if (static_cast<int>(obs.size()) != options_.obs_dim || static_cast<int>(action.size()) != a) {
-    return InvalidArgumentError("SacLearner::Act: wrong observation or action size");
-  }
-  std::memcpy(act_obs_.data_ptr<float>(), obs.data(), obs.size() * sizeof(float));
-  actor_->Forward(act_obs_, &act_tape_);
-  const float* head = act_tape_.output.data_ptr<float>();
-  for (int j = 0; j < 2 * a; ++j) {
-    if (!std::isfinite(head[j])) {
-      return InternalError("the actor produced a non-finite output after " +
-                           std::to_string(num_updates_) + " gradient steps");
-    }
-  }
-  if (deterministic) {
-    for (int j = 0; j < a; ++j) action[j] = std::tanh(head[j]);
-    return Status::Ok();
-  }
-  BTRL_CHECK(rng != nullptr) << "stochastic Act needs an Rng";
-  float ls[16], eps[16];
-  BTRL_CHECK_LE(a, 16);
-  for (int j = 0; j < a; ++j) {
-    ls[j] = std::clamp(head[a + j], options_.log_std_min, options_.log_std_max);
-    eps[j] = static_cast<float>(rng->Normal());
-  }
-  SampleSquashedGaussian(head, ls, eps, a, action.data());
-  return Status::Ok();
+void SacLearner::SyncPolicy(SacPolicy* policy) const { policy->LoadFrom(*actor_, num_updates_); }
+
+SacPolicy SacLearner::NewPolicy() const {
+  SacPolicy p(static_cast<int>(options_.obs_dim), static_cast<int>(options_.action_dim), options_.hidden,
+              options_.log_std_min, options_.log_std_max);
+  SyncPolicy(&p);
+  return p;
 }
 
 StatusOr<SacUpdateStats> SacLearner::Update(const SacBatch& batch, Rng& rng) {
@@ -250,8 +229,7 @@ StatusOr<SacUpdateStats> SacLearner::Update(const SacBatch& batch, Rng& rng) {
   const float* da1 = d_action_[0].data_ptr<float>();
   const float* da2 = d_action_[1].data_ptr<float>();
   float* dh = d_head_.data_ptr<float>();
-  float dl_da[16];
-  BTRL_CHECK_LE(A, 16);
+  float* dl_da = dl_da_.data();
   for (int64_t r = 0; r < B; ++r) {
     for (int64_t j = 0; j < A; ++j) dl_da[j] = da1[r * A + j] + da2[r * A + j];
     float* d_mu = dh + r * 2 * A;

@@ -28,6 +28,7 @@
 #include "core/rl/adam.h"
 #include "core/rl/mlp.h"
 #include "core/rl/replay_buffer.h"
+#include "core/rl/sac_policy.h"
 
 namespace btrl::rl {
 
@@ -73,10 +74,10 @@ class SacLearner {
 
   const SacOptions& options() const { return options_; }
 
-  // One action for one observation, in [-1, 1]^action_dim. Deterministic: tanh(mean); otherwise
-  // a reparameterised sample with noise from *rng. Fails (no garbage) if the network output is not
-  // finite.
-  Status Act(std::span<const float> obs, bool deterministic, Rng* rng, std::span<float> action);
+  // Acting lives in SacPolicy: a policy of this learner's actor shape holding its current weights
+  // (version = num_updates()). SyncPolicy copies the current actor weights into *policy.
+  SacPolicy NewPolicy() const;
+  void SyncPolicy(SacPolicy* policy) const;
 
   // One gradient step on the batch; the actor's noise comes from rng. A non-finite loss or
   // parameter stops with an error naming the gradient step; the networks are then unusable.
@@ -121,13 +122,12 @@ class SacLearner {
 
   // Reused per-update buffers (sized for the last batch size).
   int64_t ws_batch_ = -1;
-  MlpTape actor_tape_, actor_head_tape_, act_tape_;
+  MlpTape actor_tape_, actor_head_tape_;
   MlpTape critic_tape_[2], target_tape_[2], pi_tape_[2];
   at::Tensor eps_, sampled_action_, log_std_, log_std_pass_, logp_;
   at::Tensor critic_in_, critic_in_next_, critic_in_pi_;
   at::Tensor dq_[2], dq_pi_[2], d_action_[2], d_head_;
-  at::Tensor act_obs_;
-  std::vector<float> target_scratch_;
+  std::vector<float> target_scratch_, dl_da_;
 };
 
 }  // namespace btrl::rl

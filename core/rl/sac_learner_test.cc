@@ -169,10 +169,52 @@ TEST(SacLearnerTest, ActRejectsANonFiniteNetworkOutput) {
   const SacOptions opt = SmallOptions();
   SacLearner learner(opt, 1);
   learner.actor().params()[0] = std::nanf("");
-  std::vector<float> obs(opt.obs_dim, 1.0f), act(opt.action_dim);
-  Status s = learner.Act(obs, true, nullptr, act);
+  std::vector<float> obs(opt.obs_dim, 1.0f), act(opt.action_dim, 7.0f);
+  Status s = learner.NewPolicy().Act(obs, true, nullptr, act);
   EXPECT_FALSE(s.ok());
   EXPECT_NE(s.message().find("non-finite"), std::string::npos);
+  EXPECT_EQ(act[0], 7.0f) << "a failed Act leaves the action untouched";
+}
+
+// The episode-based policy at K = 12 has 24 action components; nothing may cap the dimension.
+TEST(SacLearnerTest, ActsAndUpdatesWithWideActionSpaces) {
+  SacOptions opt = SmallOptions(3, 24);
+  SacLearner learner(opt, 5);
+  ReplayBuffer rb(3, 24, 100);
+  Rng r(4);
+  std::vector<float> obs(3, 0.5f), a(24);
+  SacPolicy policy = learner.NewPolicy();
+  for (int t = 0; t < 20; ++t) {
+    ASSERT_TRUE(policy.Act(obs, false, &r, a).ok());
+    for (float v : a) ASSERT_TRUE(v > -1.0f && v < 1.0f);
+    ASSERT_TRUE(rb.Add(obs, a, 1.0f, obs, true).ok());
+  }
+  SacBatch batch;
+  rb.Sample(8, r, &batch);
+  ASSERT_TRUE(learner.Update(batch, r).ok());
+  learner.SyncPolicy(&policy);
+  EXPECT_EQ(policy.version(), 1);
+}
+
+TEST(SacPolicyTest, SnapshotRoundTripsAndRefusesOtherShapes) {
+  const SacOptions opt = SmallOptions();
+  SacLearner learner(opt, 3);
+  const SacPolicy p = learner.NewPolicy();
+  PolicySnapshot s = p.Snapshot();
+  SacPolicy q(opt.obs_dim, opt.action_dim, opt.hidden);
+  ASSERT_TRUE(q.Load(s).ok());
+  std::vector<float> obs(opt.obs_dim, 0.3f), a1(opt.action_dim), a2(opt.action_dim);
+  ASSERT_TRUE(p.Act(obs, true, nullptr, a1).ok());
+  ASSERT_TRUE(q.Act(obs, true, nullptr, a2).ok());
+  EXPECT_EQ(a1, a2);
+  s.actor.pop_back();
+  EXPECT_FALSE(q.Load(s).ok());
+  s = p.Snapshot();
+  s.obs_dim += 1;
+  EXPECT_FALSE(q.Load(s).ok());
+  s = p.Snapshot();
+  s.actor[0] = std::nanf("");
+  EXPECT_FALSE(q.Load(s).ok());
 }
 
 // A one-step bandit: reward -(a - 0.5)^2 summed over both action dims, every transition terminal.
@@ -186,11 +228,13 @@ TEST(SacLearnerTest, LearnsAOneStepBandit) {
   Rng act_rng(1), sample_rng(2), noise(3);
   std::vector<float> obs{1.0f}, a(2);
   SacBatch batch;
+  SacPolicy policy = learner.NewPolicy();
   for (int t = 0; t < 1500; ++t) {
     if (t < 100) {
       for (auto& v : a) v = static_cast<float>(act_rng.Uniform(-1, 1));
     } else {
-      ASSERT_TRUE(learner.Act(obs, false, &act_rng, a).ok());
+      learner.SyncPolicy(&policy);
+      ASSERT_TRUE(policy.Act(obs, false, &act_rng, a).ok());
     }
     const float r = -10.0f * ((a[0] - 0.5f) * (a[0] - 0.5f) + (a[1] + 0.3f) * (a[1] + 0.3f));
     ASSERT_TRUE(rb.Add(obs, a, r, obs, true).ok());
@@ -199,7 +243,8 @@ TEST(SacLearnerTest, LearnsAOneStepBandit) {
       ASSERT_TRUE(learner.Update(batch, noise).ok());
     }
   }
-  ASSERT_TRUE(learner.Act(obs, true, nullptr, a).ok());
+  learner.SyncPolicy(&policy);
+  ASSERT_TRUE(policy.Act(obs, true, nullptr, a).ok());
   EXPECT_NEAR(a[0], 0.5f, 0.1f);
   EXPECT_NEAR(a[1], -0.3f, 0.1f);
 }

@@ -14,6 +14,13 @@ int BenchCommand(const std::vector<std::string>& args);
 // btrl config FILE: validates a sweep config and lists the runs it expands into.
 int ConfigCommand(const std::vector<std::string>& args);
 
+// The service (scheduler/, services/learner, workers/app) and its clients.
+int UpCommand(const std::vector<std::string>& args);         // btrl up
+int SweepCommand(const std::vector<std::string>& args);      // btrl sweep launch|status|stop|resume
+int SchedulerCommand(const std::vector<std::string>& args);  // btrl scheduler
+int LearnerCommand(const std::vector<std::string>& args);    // btrl learner (btrl-ml)
+int WorkerCommand(const std::vector<std::string>& args);     // btrl worker
+
 // Prints "btrl <command>: error: <message>" on stderr and returns `code`.
 int Fail(const std::string& command, const std::string& message, int code);
 

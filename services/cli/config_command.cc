@@ -8,7 +8,7 @@
 #include "services/cli/flags.h"
 #include "services/config/run_spec.h"
 #include "services/config/sweep_config.h"
-#include "services/runner/run_options.h"
+#include "services/train/run_options.h"
 
 namespace btrl::cli {
 
@@ -24,7 +24,7 @@ int ConfigCommand(const std::vector<std::string>& args) {
   if (!runs.ok()) return FailWith("config", runs.status());
   std::printf("%s: ok, %zu runs\n", f.positional()[0].c_str(), runs->size());
   for (const config::RunSpec& r : *runs) {
-    auto o = runner::TrainOptionsFor(loaded->config, r);
+    auto o = train::TrainOptionsFor(loaded->config, r);
     if (!o.ok()) return FailWith("config", o.status());
     std::printf("run task=%s method=%s contexts=%d K=%d seed_index=%d seed=%lld episodes=%d\n",
                 r.task.c_str(), r.method.c_str(), r.num_contexts, r.num_actions, r.seed_index,

@@ -1,10 +1,17 @@
 // btrl: the command line of the btrl experiment service.
+//
+// This binary does not link LibTorch, so the database, sweep and service commands start in
+// milliseconds. Commands that train (train, bench, learner) live in `btrl-ml`, installed beside it;
+// btrl runs them by exec, so users only ever type `btrl`.
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <string>
 #include <vector>
 
-#include "core/rl/math_setup.h"
 #include "services/cli/commands.h"
 
 namespace {
@@ -12,13 +19,31 @@ namespace {
 constexpr const char* kUsage =
     "usage: btrl <command> [flags]   (btrl <command> --help for its flags)\n"
     "commands:\n"
-    "  train     train one run (task, method, training contexts, seed) and evaluate it\n"
+    "  up        the embedded single-host service: scheduler, learner and workers, supervised\n"
+    "  sweep     launch | status | stop | resume a sweep on a running service\n"
+    "  train     train one run in this process (task, method, training contexts, seed)\n"
     "  rollout   run one episode of a task for a context and a parameter vector theta\n"
-    "  bench     print the performance figures (SAC updates/s, rollouts, replay memory)\n"
+    "  bench     print the performance figures (SAC updates/s, rollouts, replay memory, DDS)\n"
     "  config    validate a sweep config file and list the runs it expands into\n"
     "  query     results database: sweeps, runs, curves, evals, episodes, aggregates (read-only)\n"
     "  sql       one read-only SQL statement on a results database\n"
-    "  db        results database maintenance: check, backup, migrate\n";
+    "  db        results database maintenance: check, backup, migrate\n"
+    "  scheduler | learner | worker   the service's processes (what `btrl up` starts)\n";
+
+bool IsMlCommand(const std::string& c) { return c == "train" || c == "bench" || c == "learner"; }
+
+int ExecMl(int argc, char** argv) {
+  std::error_code ec;
+  auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  const std::string ml = (ec ? std::filesystem::path(".") : self.parent_path()) / "btrl-ml";
+  std::vector<char*> args(argv, argv + argc);
+  args[0] = const_cast<char*>(ml.c_str());
+  args.push_back(nullptr);
+  execv(ml.c_str(), args.data());
+  std::fprintf(stderr, "btrl: cannot run %s (%s); it is built with btrl (cmake --build ... --target btrl-ml)\n",
+               ml.c_str(), std::strerror(errno));
+  return 1;
+}
 
 }  // namespace
 
@@ -27,12 +52,14 @@ int main(int argc, char** argv) {
     std::fputs(kUsage, argc < 2 ? stderr : stdout);
     return argc < 2 ? 2 : 0;
   }
-  btrl::rl::ConfigureLearnerMath();
   const std::string command = argv[1];
+  if (IsMlCommand(command)) return ExecMl(argc, argv);
   std::vector<std::string> args(argv + 2, argv + argc);
-  if (command == "train") return btrl::cli::TrainCommand(args);
+  if (command == "up") return btrl::cli::UpCommand(args);
+  if (command == "sweep") return btrl::cli::SweepCommand(args);
+  if (command == "scheduler") return btrl::cli::SchedulerCommand(args);
+  if (command == "worker") return btrl::cli::WorkerCommand(args);
   if (command == "rollout") return btrl::cli::RolloutCommand(args);
-  if (command == "bench") return btrl::cli::BenchCommand(args);
   if (command == "config") return btrl::cli::ConfigCommand(args);
   if (command == "query") return btrl::cli::QueryCommand(args);
   if (command == "sql") return btrl::cli::SqlCommand(args);

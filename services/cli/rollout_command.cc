@@ -9,7 +9,6 @@
 #include "services/cli/flags.h"
 #include "workers/rollout/episode_runner.h"
 #include "workers/rollout/upper_level.h"
-#include "workers/sim/obstacle2d_world.h"
 #include "workers/sim/task.h"
 
 namespace btrl::cli {
@@ -24,7 +23,8 @@ struct AnEvent {
 // Prints AN starts/ends and splits the rewards by parameterized AN, as transitions would.
 class TraceObserver : public bt::ActionObserver {
  public:
-  TraceObserver(sim::Obstacle2dWorld* world, bool print) : world_(world), print_(print) {}
+  TraceObserver(rollout::EpisodeWorld* world, bool print)
+      : world_(world), print_(print), state_(world->state_dim()), names_(world->StateNames()) {}
 
   void OnActionStart(const bt::ActionInfo& a, std::span<const double> theta) override {
     if (a.an_index > 0) {
@@ -34,9 +34,9 @@ class TraceObserver : public bt::ActionObserver {
     }
     events_.push_back({a.an_index, a.node_id, world_->steps()});
     if (!print_) return;
-    const auto p = world_->position();
-    std::printf("an %d %s start line=%d step=%d x=%.4f z=%.4f", a.an_index, a.node_id.c_str(), a.line,
-                world_->steps(), p.x, p.z);
+    world_->State(state_);
+    std::printf("an %d %s start line=%d step=%d", a.an_index, a.node_id.c_str(), a.line, world_->steps());
+    for (size_t k = 0; k < state_.size(); ++k) std::printf(" %s=%.4f", names_[k].c_str(), state_[k]);
     if (a.action != nullptr) {
       for (size_t j = 0; j < theta.size(); ++j) {
         std::printf(" %s=%.4f", a.action->components[j].name.c_str(), theta[j]);
@@ -58,8 +58,10 @@ class TraceObserver : public bt::ActionObserver {
   const std::vector<AnEvent>& events() const { return events_; }
 
  private:
-  sim::Obstacle2dWorld* world_;
+  rollout::EpisodeWorld* world_;
   bool print_;
+  std::vector<float> state_;
+  std::vector<std::string> names_;
   std::vector<double> transition_rewards_;
   std::vector<AnEvent> events_;
 };
@@ -67,7 +69,7 @@ class TraceObserver : public bt::ActionObserver {
 }  // namespace
 
 int RolloutCommand(const std::vector<std::string>& args) {
-  sim::TaskOptions task_options;
+  rollout::TaskOptions task_options;
   std::string context_text, theta_text;
   bool csv = false;
   Flags f("rollout");
@@ -113,11 +115,9 @@ int RolloutCommand(const std::vector<std::string>& args) {
     }
   }
 
-  auto world_base = (*task)->NewWorld();
-  // The trace (way-points, distances) is the obstacle2d world's; other worlds would need theirs.
-  auto* world = dynamic_cast<sim::Obstacle2dWorld*>(world_base.get());
-  if (world == nullptr) return Fail("rollout", "rollout traces exist for the obstacle2d tasks only", 2);
-  world->set_record_trace(true);
+  auto world_owner = (*task)->NewWorld();
+  rollout::EpisodeWorld* world = world_owner.get();
+  world->RecordTrace(csv);
   if (Status s = world->Reset(*context); !s.ok()) return Fail("rollout", s.message(), 2);
   rollout::FixedThetaSource source(space, theta);
   TraceObserver observer(world, !csv);
@@ -134,14 +134,18 @@ int RolloutCommand(const std::vector<std::string>& args) {
   observer.Finish();
 
   if (csv) {
-    std::printf("step,x,z,d,reward,an\n");
+    const rollout::TraceTable trace = world->Trace();
+    if (trace.columns.empty()) return Fail("rollout", "task " + (*task)->name() + " records no trace", 2);
+    std::printf("step");
+    for (const std::string& c : trace.columns) std::printf(",%s", c.c_str());
+    std::printf(",an\n");
     size_t ev = 0;
     const auto& events = observer.events();
-    for (size_t k = 0; k < world->trace().size(); ++k) {
+    for (size_t k = 0; k < trace.rows.size(); ++k) {
       while (ev + 1 < events.size() && events[ev + 1].first_step <= static_cast<int>(k)) ++ev;
-      const sim::WaypointRecord& w = world->trace()[k];
-      std::printf("%zu,%.6f,%.6f,%.6f,%.6f,%s\n", k + 1, w.p.x, w.p.z, w.distance, w.reward,
-                  events.empty() ? "" : events[ev].id.c_str());
+      std::printf("%zu", k + 1);
+      for (double v : trace.rows[k]) std::printf(",%.6f", v);
+      std::printf(",%s\n", events.empty() ? "" : events[ev].id.c_str());
     }
     return 0;
   }

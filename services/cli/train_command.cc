@@ -14,7 +14,7 @@
 #include "core/rl/sac_learner.h"
 #include "services/config/sweep_config.h"
 #include "services/runner/recorded_run.h"
-#include "services/runner/run_options.h"
+#include "services/train/run_options.h"
 #include "services/train/trainer.h"
 #include "services/train/trainer_checkpoint.h"
 #include "storage/result_reader.h"
@@ -64,13 +64,17 @@ class Printer : public train::TrainerObserver {
     std::fflush(stdout);
   }
 
-  void PrintEvaluation(const sim::Task& task, const Evaluation& e) {
+  void PrintEvaluation(const rollout::Task& task, const Evaluation& e) {
+    const auto& dims = task.context_space().dims();
     for (const train::ContextResult& c : e.contexts) {
       if (jsonl_) {
-        std::printf("{\"type\":\"eval\",\"context\":%d,\"h_o\":%s,\"w_o\":%s,\"x_o\":%s,"
+        std::string fields;
+        for (size_t k = 0; k < dims.size(); ++k) {
+          fields += ",\"" + dims[k].name + "\":" + Num(c.context[k]);
+        }
+        std::printf("{\"type\":\"eval\",\"context\":%d%s,"
                     "\"return\":%s,\"outcome\":\"%s\",\"steps\":%d}\n",
-                    c.index, Num(c.context[0]).c_str(), Num(c.context[1]).c_str(),
-                    Num(c.context[2]).c_str(), Num(c.episode_return).c_str(),
+                    c.index, fields.c_str(), Num(c.episode_return).c_str(),
                     std::string(tasks::OutcomeName(c.outcome)).c_str(), c.steps);
       } else {
         std::printf("eval context=%d %s return=%s outcome=%s steps=%d\n", c.index,
@@ -121,22 +125,16 @@ Status WriteCsvs(const std::string& dir, const train::Trainer& t, const Evaluati
     curve << p.episode << "," << Num(p.mean_return) << "," << p.collisions << "," << p.successes << "\n";
   }
   std::ofstream eval(dir + "/evaluation.csv");
-  eval << "context,h_o,w_o,x_o,return,outcome,steps\n";
+  eval << "context";
+  for (const tasks::ContextDim& d : t.task().context_space().dims()) eval << "," << d.name;
+  eval << ",return,outcome,steps\n";
   for (const train::ContextResult& c : e.contexts) {
-    eval << c.index << "," << Num(c.context[0]) << "," << Num(c.context[1]) << "," << Num(c.context[2])
-         << "," << Num(c.episode_return) << "," << tasks::OutcomeName(c.outcome) << "," << c.steps << "\n";
+    eval << c.index;
+    for (double v : c.context) eval << "," << Num(v);
+    eval << "," << Num(c.episode_return) << "," << tasks::OutcomeName(c.outcome) << "," << c.steps << "\n";
   }
   if (!curve || !eval) return InternalError("could not write the CSV files in " + dir);
   return Status::Ok();
-}
-
-std::string SeedsJson(const train::Trainer& t) {
-  const train::SeedPlan& s = t.seeds();
-  std::ostringstream os;
-  os << "{\"seed\":" << t.options().seed << ",\"contexts\":" << s.contexts << ",\"init\":" << s.init
-     << ",\"episodes\":" << s.episodes << ",\"explore\":" << s.explore << ",\"replay\":" << s.replay
-     << ",\"update\":" << s.update << "}";
-  return os.str();
 }
 
 // The unfinished runs of `db` trained with exactly these options (same key, seed and
@@ -147,12 +145,12 @@ StatusOr<std::vector<int64_t>> MatchingUnfinishedRuns(const std::string& db, con
   BTRL_ASSIGN_OR_RETURN(auto reader, storage::ResultReader::Open(db));
   storage::RunFilter f;
   f.task = o.task.name;
-  f.method = std::string(train::MethodName(o.method));
+  f.method = o.method;
   f.num_contexts = o.num_contexts;
   f.num_actions = o.task.num_actions;
   BTRL_ASSIGN_OR_RETURN(auto runs, reader->Runs(f));
   BTRL_ASSIGN_OR_RETURN(auto sweeps, reader->Sweeps());
-  const std::string want = train::OptionsFingerprint(o);
+  const std::string want = train::OptionsFingerprint(o);  // services/train/run_options.h
   for (auto it = runs.rbegin(); it != runs.rend(); ++it) {
     if (it->status == "finished" || it->record.seed != o.seed) continue;
     for (const storage::SweepInfo& sw : sweeps) {
@@ -161,7 +159,7 @@ StatusOr<std::vector<int64_t>> MatchingUnfinishedRuns(const std::string& db, con
       if (!cfg.ok()) break;
       config::RunSpec spec{it->record.task, it->record.method, it->record.num_contexts,
                            it->record.num_actions, it->record.seed_index, it->record.seed};
-      auto theirs = runner::TrainOptionsFor(cfg->config, spec);
+      auto theirs = train::TrainOptionsFor(cfg->config, spec);
       if (theirs.ok() && train::OptionsFingerprint(*theirs) == want) out.push_back(it->id);
       break;
     }
@@ -171,14 +169,9 @@ StatusOr<std::vector<int64_t>> MatchingUnfinishedRuns(const std::string& db, con
 
 }  // namespace
 
-int Fail(const std::string& command, const std::string& message, int code) {
-  std::fprintf(stderr, "btrl %s: error: %s\n", command.c_str(), message.c_str());
-  return code;
-}
-
 int TrainCommand(const std::vector<std::string>& args) {
   train::TrainOptions o;
-  std::string method = "bt-sac", format = "text", out_dir, hidden = "256,256";
+  std::string method = "bt-sac", format = "text", out_dir, hidden = "256,256", context_order = "uniform";
   int progress = 100, checkpoint_every = 100;
   std::string db;
   int64_t run_id = 0;
@@ -187,6 +180,7 @@ int TrainCommand(const std::vector<std::string>& args) {
   f.String("task", &o.task.name, "task: obstacle2d | obstacle2d-forbidden");
   f.String("method", &method, "bt-sac (step-based, the paper's) | bt-sac-episode | sac (flat)");
   f.Int("contexts", &o.num_contexts, "number of training contexts (Latin hypercube)");
+  f.String("context-order", &context_order, "uniform (each episode draws its context) | cycle (in turn)");
   f.Int64("seed", &o.seed, "seed index; every random stream of the run derives from it");
   f.Int("episodes", &o.episodes, "training episodes");
   f.Int("K", &o.task.num_actions, "parameterized MoveRelative actions in the tree (3..6)");
@@ -214,9 +208,10 @@ int TrainCommand(const std::vector<std::string>& args) {
   if (format != "text" && format != "jsonl") {
     return Fail("train", "--format must be text or jsonl, got '" + format + "'", 2);
   }
-  auto m = train::ParseMethod(method);
-  if (!m.ok()) return Fail("train", m.status().message(), 2);
-  o.method = *m;
+  o.method = method;
+  auto order = rollout::ParseContextOrder(context_order);
+  if (!order.ok()) return Fail("train", "--context-order: " + order.status().message(), 2);
+  o.context_order = *order;
   auto widths = ParseDoubleList(hidden, "--hidden");
   if (!widths.ok()) return Fail("train", widths.status().message(), 2);
   o.hidden.clear();
@@ -258,11 +253,11 @@ int TrainCommand(const std::vector<std::string>& args) {
     if (!resume) {
       auto probe = train::Trainer::Create(o);
       if (!probe.ok()) return Fail("train", probe.status().message(), 2);
-      const std::string config_text = config::ToText(runner::SweepConfigFor(o, checkpoint_every));
+      const std::string config_text = config::ToText(train::SweepConfigFor(o, checkpoint_every));
       auto sweep = store->CreateSweep("btrl train", config_text);
       if (!sweep.ok()) return Fail("train", sweep.status().message(), 1);
-      storage::RunRecord rec{*sweep, o.task.name, std::string(train::MethodName(o.method)), o.num_contexts,
-                             o.task.num_actions, 0, o.seed, SeedsJson(**probe)};
+      storage::RunRecord rec{*sweep, o.task.name, o.method, o.num_contexts,
+                             o.task.num_actions, 0, o.seed, rollout::SeedsJson(o.seed, (*probe)->seeds())};
       auto run = store->FindOrCreateRun(rec);
       if (!run.ok()) return Fail("train", run.status().message(), 1);
       run_id = *run;
@@ -283,18 +278,18 @@ int TrainCommand(const std::vector<std::string>& args) {
   }
   train::Trainer& t = recorded ? recorded->trainer() : *plain;
   const bool jsonl = format == "jsonl";
-  const train::SeedPlan& seeds = t.seeds();
+  const rollout::SeedPlan& seeds = t.seeds();
   if (!jsonl) {
     std::printf("# btrl train task=%s method=%s contexts=%d seed=%lld episodes=%d K=%d tree=%s\n",
                 o.task.name.c_str(), method.c_str(), o.num_contexts, static_cast<long long>(o.seed),
                 o.episodes, o.task.num_actions, t.task().tree_source().c_str());
-    std::printf("# seeds contexts=%llu init=%llu episodes=%llu explore=%llu replay=%llu update=%llu\n",
+    std::printf("# seeds contexts=%llu init=%llu episodes=%llu replay=%llu update=%llu context_order=%s\n",
                 static_cast<unsigned long long>(seeds.contexts),
                 static_cast<unsigned long long>(seeds.init),
                 static_cast<unsigned long long>(seeds.episodes),
-                static_cast<unsigned long long>(seeds.explore),
                 static_cast<unsigned long long>(seeds.replay),
-                static_cast<unsigned long long>(seeds.update));
+                static_cast<unsigned long long>(seeds.update),
+                std::string(rollout::ContextOrderName(o.context_order)).c_str());
     for (size_t i = 0; i < t.training_contexts().size(); ++i) {
       std::printf("train_context %zu %s\n", i,
                   tasks::FormatContext(t.task().context_space(), t.training_contexts()[i]).c_str());
@@ -317,7 +312,7 @@ int TrainCommand(const std::vector<std::string>& args) {
   printer.PrintSummary(*eval, t.curve());
   std::fprintf(stderr, "trained %d episodes (%lld transitions, %lld gradient steps) in %.1f s: %.1f episodes/s\n",
                t.episodes_done() - first_episode, static_cast<long long>(t.env_steps()),
-               static_cast<long long>(t.learner().num_updates()), train_secs,
+               static_cast<long long>(t.learner().gradient_steps()), train_secs,
                (t.episodes_done() - first_episode) / std::max(train_secs, 1e-9));
   if (recorded) {
     std::fprintf(stderr, "storage: %d checkpoints + final evaluation in %.3f s = %.2f%% of the run's %.1f s\n",

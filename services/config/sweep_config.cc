@@ -124,6 +124,7 @@ SweepConfig WithDefaults(SweepConfig c) {
   if (!c.has_episodes()) c.set_episodes(2000);
   if (c.num_actions_size() == 0) c.add_num_actions(3);
   if (!c.has_checkpoint_every()) c.set_checkpoint_every(100);
+  if (!c.has_context_order()) c.set_context_order("uniform");
   EvaluationConfig* e = c.mutable_evaluation();
   if (!e->has_eval_every()) e->set_eval_every(20);
   if (!e->has_num_validation()) e->set_num_validation(20);
@@ -177,6 +178,9 @@ Status ValidateSweepConfig(const SweepConfig& raw) {
     return Bad("num_actions", "a tree_file fixes K: list a single value with it");
   }
   BTRL_RETURN_IF_ERROR(IntIn("checkpoint_every", c.checkpoint_every(), 1, 10000000));
+  if (c.context_order() != "uniform" && c.context_order() != "cycle") {
+    return Bad("context_order", "'" + c.context_order() + "' is not an order; allowed: uniform, cycle");
+  }
   const EvaluationConfig& e = c.evaluation();
   if (e.eval_every() < 0 || e.eval_every() > c.episodes()) {
     return Bad("evaluation.eval_every", std::to_string(e.eval_every()) +

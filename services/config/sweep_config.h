@@ -31,6 +31,7 @@ StatusOr<SweepConfig> ParseSweepConfig(std::string_view text, std::string_view s
 
 // `c` with every unset optional field set to its default (see the .proto comments):
 // num_seeds 10, base_seed 0, episodes 2000, num_actions [3], checkpoint_every 100,
+// context_order uniform,
 // evaluation {eval_every 20, num_validation 20, validation_seed 20250520},
 // sac {learning_rate 3e-4, batch_size 256, buffer_size 1000000, learning_starts 100, tau 0.005,
 // gamma 0.99, gradient_steps 1, hidden [256, 256]}. sac.reward_scale stays unset, meaning the

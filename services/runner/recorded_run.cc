@@ -98,7 +98,7 @@ Status RecordedRun::Checkpoint() {
   w.state = c.SerializeAsString();
   w.episodes = std::move(recorder_->episodes);
   w.curve = std::move(recorder_->curve);
-  const rl::ReplayBuffer& rb = t.replay();
+  const rl::ReplayBuffer& rb = t.learner().table().buffer();
   w.replay_total_rows = rb.total_added();
   w.replay_capacity = rb.capacity();
   w.replay_first_row = std::max(replay_committed_, rb.total_added() - rb.capacity());

@@ -6,7 +6,7 @@
 #include <filesystem>
 
 #include "services/config/sweep_config.h"
-#include "services/runner/run_options.h"
+#include "services/train/run_options.h"
 #include "services/train/testing/tiny_options.h"
 #include "services/train/trainer_checkpoint.h"
 #include "storage/result_reader.h"
@@ -15,7 +15,7 @@ namespace btrl::runner {
 namespace {
 
 train::TrainOptions Tiny() {
-  return train::testing::TinyOptions(train::Method::kBtSac, /*episodes=*/50, /*eval_every=*/10);
+  return train::testing::TinyOptions("bt-sac", /*episodes=*/50, /*eval_every=*/10);
 }
 
 class RecordedRunTest : public testing::Test {
@@ -36,7 +36,7 @@ class RecordedRunTest : public testing::Test {
     EXPECT_TRUE(store.ok()) << store.status();
     auto sweep = (*store)->CreateSweep("test", config::ToText(SweepConfigFor(o, 10)));
     EXPECT_TRUE(sweep.ok());
-    storage::RunRecord r{*sweep, o.task.name, std::string(train::MethodName(o.method)),
+    storage::RunRecord r{*sweep, o.task.name, o.method,
                          o.num_contexts, o.task.num_actions, 0, o.seed, "{}"};
     auto run = (*store)->FindOrCreateRun(r);
     EXPECT_TRUE(run.ok()) << run.status();
@@ -147,9 +147,10 @@ TEST(RunOptionsTest, FlagsRoundTripThroughTheOneCellSweep) {
   o.seed = 7;
   o.reward_scale = 0.02;
   o.one_hot_index = true;
-  auto loaded = config::SweepConfigFromText(config::ToText(SweepConfigFor(o, 25)), "flags");
+  o.context_order = rollout::ContextOrder::kCycle;
+  auto loaded = config::SweepConfigFromText(config::ToText(train::SweepConfigFor(o, 25)), "flags");
   ASSERT_TRUE(loaded.ok()) << loaded.status();
-  auto back = TrainOptionsFor(loaded->config, RunSpecFor(o));
+  auto back = train::TrainOptionsFor(loaded->config, train::RunSpecFor(o));
   ASSERT_TRUE(back.ok()) << back.status();
   EXPECT_EQ(train::OptionsFingerprint(*back), train::OptionsFingerprint(o));
   EXPECT_EQ(loaded->config.checkpoint_every(), 25);

@@ -8,7 +8,7 @@
 namespace btrl::train {
 namespace {
 
-TrainOptions Small(Method m) { return testing::TinyOptions(m, /*episodes=*/60, /*eval_every=*/10); }
+TrainOptions Small(const std::string& m) { return testing::TinyOptions(m, /*episodes=*/60, /*eval_every=*/10); }
 
 // Trains to `stop`, checkpoints, restores into a fresh trainer and finishes there; the curve and
 // the validation evaluation must equal an uninterrupted run's exactly.
@@ -23,8 +23,8 @@ void ExpectExactResume(const TrainOptions& o, int stop) {
   ASSERT_TRUE(first.ok());
   while ((*first)->episodes_done() < stop) ASSERT_TRUE((*first)->TrainEpisode(nullptr).ok());
   const checkpoint::TrainerCheckpoint c = CaptureCheckpoint(**first);
-  const int64_t total = (*first)->replay().total_added();
-  const int64_t from = std::max<int64_t>(0, total - (*first)->replay().capacity());
+  const int64_t total = (*first)->learner().table().buffer().total_added();
+  const int64_t from = std::max<int64_t>(0, total - (*first)->learner().table().buffer().capacity());
   const std::string rows = ReplayRowBytes(**first, from, total);
   // Through the wire format, as storage would hold it.
   checkpoint::TrainerCheckpoint parsed;
@@ -49,26 +49,26 @@ void ExpectExactResume(const TrainOptions& o, int stop) {
 }
 
 TEST(TrainerCheckpointTest, ResumedBtSacRunIsIdenticalToAnUninterruptedOne) {
-  ExpectExactResume(Small(Method::kBtSac), 27);
+  ExpectExactResume(Small("bt-sac"), 27);
 }
 
 TEST(TrainerCheckpointTest, ResumedFlatSacRunIsIdenticalToAnUninterruptedOne) {
-  TrainOptions o = Small(Method::kSac);
+  TrainOptions o = Small("sac");
   o.episodes = 12;
   ExpectExactResume(o, 5);
 }
 
 TEST(TrainerCheckpointTest, ResumeAfterTheReplayRingWrappedIsExact) {
-  TrainOptions o = Small(Method::kBtSac);
+  TrainOptions o = Small("bt-sac");
   o.buffer_size = 50;  // wraps after ~17 episodes
   ExpectExactResume(o, 33);
 }
 
 TEST(TrainerCheckpointTest, ACheckpointOfOtherOptionsIsRefused) {
-  auto a = Trainer::Create(Small(Method::kBtSac));
+  auto a = Trainer::Create(Small("bt-sac"));
   ASSERT_TRUE(a.ok());
   const auto c = CaptureCheckpoint(**a);
-  TrainOptions other = Small(Method::kBtSac);
+  TrainOptions other = Small("bt-sac");
   other.seed = 7;
   auto b = Trainer::Create(other);
   ASSERT_TRUE(b.ok());
@@ -78,13 +78,13 @@ TEST(TrainerCheckpointTest, ACheckpointOfOtherOptionsIsRefused) {
 }
 
 TEST(TrainerCheckpointTest, ATruncatedReplayLogIsDataLoss) {
-  auto a = Trainer::Create(Small(Method::kBtSac));
+  auto a = Trainer::Create(Small("bt-sac"));
   ASSERT_TRUE(a.ok());
   for (int i = 0; i < 5; ++i) ASSERT_TRUE((*a)->TrainEpisode(nullptr).ok());
   const auto c = CaptureCheckpoint(**a);
-  std::string rows = ReplayRowBytes(**a, 0, (*a)->replay().total_added());
+  std::string rows = ReplayRowBytes(**a, 0, (*a)->learner().table().buffer().total_added());
   rows.resize(rows.size() - 61);
-  auto b = Trainer::Create(Small(Method::kBtSac));
+  auto b = Trainer::Create(Small("bt-sac"));
   ASSERT_TRUE(b.ok());
   EXPECT_EQ(RestoreCheckpoint(c, rows, b->get()).code(), StatusCode::kDataLoss);
 }

@@ -81,7 +81,7 @@ expect_error "K out of range" 2 "K = 3..6" -- "$BTRL" train --K 9
 expect_error "out-of-range context" 2 "context w_o = 0.5 is outside \[0.05, 0.3\]" -- "$BTRL" rollout --context 0.2,0.5,0.4
 expect_error "wrong theta count" 2 "--theta needs 6 values (1.dx,1.dz,2.dx,2.dz,3.dx,3.dz), got 2" -- "$BTRL" rollout --context 0.2,0.1,0.4 --theta 0.1,0.2
 expect_error "non-numeric theta" 2 "'abc' is not a finite number" -- "$BTRL" rollout --context 0.2,0.1,0.4 --theta abc
-expect_error "flat sac on the forbidden task" 2 "obstacle2d only" -- "$BTRL" train --method sac --task obstacle2d-forbidden
+expect_error "flat sac on the forbidden task" 2 "has no flat (BT-free) environment" -- "$BTRL" train --method sac --task obstacle2d-forbidden
 printf '<root BTCPP_format="4"><BehaviorTree ID="T"><Sequence><MoveRelativ dx="1"/></Sequence></BehaviorTree></root>' >"$T/bad.xml"
 expect_error "malformed tree file" 2 "bad.xml:1" -- "$BTRL" rollout --tree "$T/bad.xml" --context 0.2,0.1,0.4
 expect_error "unknown command" 2 "unknown command 'trian'" -- "$BTRL" trian

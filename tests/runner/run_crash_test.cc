@@ -9,7 +9,7 @@
 #include "services/cli/commands.h"
 #include "services/config/sweep_config.h"
 #include "services/runner/recorded_run.h"
-#include "services/runner/run_options.h"
+#include "services/train/run_options.h"
 #include "services/train/testing/tiny_options.h"
 #include "storage/result_reader.h"
 #include "storage/testing/capture.h"
@@ -23,7 +23,7 @@ namespace {
 namespace st = storage::testing;
 
 train::TrainOptions Tiny() {
-  train::TrainOptions o = train::testing::TinyOptions(train::Method::kBtSac, /*episodes=*/60, /*eval_every=*/10);
+  train::TrainOptions o = train::testing::TinyOptions("bt-sac", /*episodes=*/60, /*eval_every=*/10);
   o.hidden = {64, 64};  // a state large enough that the crash lands inside its WAL frames
   return o;
 }

@@ -6,7 +6,7 @@ endif()
 find_package(SQLite3 REQUIRED)
 
 add_library(btrl_storage_crash_testing crash_vfs.cc crash_helpers.cc)
-target_link_libraries(btrl_storage_crash_testing PUBLIC btrl_storage_testing btrl_cli SQLite::SQLite3
+target_link_libraries(btrl_storage_crash_testing PUBLIC btrl_storage_testing btrl_cli_light SQLite::SQLite3
   GTest::gtest)
 
 btrl_test(NAME storage_crash_test SOURCES checkpoint_crash_test.cc LIBS btrl_storage_crash_testing

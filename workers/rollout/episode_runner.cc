@@ -5,18 +5,26 @@
 namespace btrl::rollout {
 
 StatusOr<EpisodeSummary> RunEpisode(bt::TreeInstance& instance, EpisodeWorld& world,
-                                    int64_t max_ticks) {
+                                    const RunEpisodeOptions& options) {
   EpisodeSummary s;
   bt::NodeStatus status = bt::NodeStatus::kRunning;
   while (status == bt::NodeStatus::kRunning) {
-    if (s.ticks == max_ticks) {
+    if (s.ticks == options.max_ticks) {
       instance.Halt();
-      return FailedPreconditionError("the tree was still running after " + std::to_string(max_ticks) +
-                                     " ticks");
+      return FailedPreconditionError("the tree was still running after " +
+                                     std::to_string(options.max_ticks) + " ticks");
+    }
+    if (options.stop != nullptr && options.stop->load(std::memory_order_relaxed)) {
+      instance.Halt();
+      return CancelledError("the episode was stopped after " + std::to_string(s.ticks) + " ticks");
     }
     status = instance.Tick();
     ++s.ticks;
-    if (!instance.error().ok()) return instance.error();
+    if (!instance.error().ok()) {
+      Status error = instance.error();
+      instance.Halt();
+      return error;
+    }
     world.AfterTick();
   }
   world.Finish(status);

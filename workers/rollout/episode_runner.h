@@ -4,6 +4,7 @@
 // Thread safety: none; runs on the caller's thread.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 
 #include "core/bt/tree_instance.h"
@@ -18,9 +19,16 @@ struct EpisodeSummary {
   int steps = 0;  // world.steps() at the end
 };
 
+struct RunEpisodeOptions {
+  int64_t max_ticks = 1000000;              // a tree still running after this many ticks fails
+  const std::atomic<bool>* stop = nullptr;  // checked before every tick; true ends the episode
+};
+
 // Fails if the instance reports a runtime error (e.g. the parameter source failed: the message
-// names it) or if the root is still running after max_ticks (a tree that never ends).
+// names it), if the root is still running after max_ticks (a tree that never ends), or with
+// Cancelled when *stop became true. In every failure the tree is halted first, so no motion is left
+// running (on a robot, a halted action node stops its motion), and world.Finish is not called.
 StatusOr<EpisodeSummary> RunEpisode(bt::TreeInstance& instance, EpisodeWorld& world,
-                                    int64_t max_ticks = 1000000);
+                                    const RunEpisodeOptions& options = {});
 
 }  // namespace btrl::rollout

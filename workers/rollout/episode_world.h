@@ -9,6 +9,8 @@
 #pragma once
 
 #include <span>
+#include <string>
+#include <vector>
 
 #include "core/bt/host.h"
 #include "core/bt/node_status.h"
@@ -18,6 +20,13 @@
 #include "core/tasks/outcome.h"
 
 namespace btrl::rollout {
+
+// A per-step record of an episode for debugging (`btrl rollout --csv`): named columns, one row per
+// motion step.
+struct TraceTable {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+};
 
 class EpisodeWorld : public bt::Host {
  public:
@@ -29,6 +38,15 @@ class EpisodeWorld : public bt::Host {
   // Size and value of the state x the upper-level policy observes (obstacle2d: [x, z]).
   virtual int state_dim() const = 0;
   virtual void State(std::span<float> x) const = 0;
+  // Names of the state's components, for traces (obstacle2d: x, z).
+  virtual std::vector<std::string> StateNames() const {
+    std::vector<std::string> n;
+    for (int i = 0; i < state_dim(); ++i) n.push_back("x" + std::to_string(i));
+    return n;
+  }
+  // Per-step trace, recorded from the next Reset while on (worlds without one record nothing).
+  virtual void RecordTrace(bool on) {}
+  virtual TraceTable Trace() const { return {}; }
   // Reward accrued since the last call (0 if none).
   virtual double TakeReward() = 0;
   // Everything earned this episode so far (unscaled), whoever collected it.

@@ -56,6 +56,7 @@ Status StepBasedSource::SelectParameters(const bt::ParameterizedAction& an, std:
   t.obs = std::move(obs);
   t.action = action_;
   t.an_index = an.index;
+  t.index = static_cast<int>(transitions_.size());
   transitions_.push_back(std::move(t));
   for (size_t j = 0; j < theta.size(); ++j) {
     const bt::ParamComponent& pc = an.components[j];
@@ -79,6 +80,12 @@ Status StepBasedSource::EndEpisode() {
   policy_ = nullptr;
   sink_ = nullptr;
   return s;
+}
+
+void StepBasedSource::AbandonEpisode() {
+  world_ = nullptr;
+  policy_ = nullptr;
+  sink_ = nullptr;
 }
 
 EpisodeBasedSource::EpisodeBasedSource(const bt::ParameterSpace& space, int context_dim)
@@ -125,6 +132,12 @@ Status EpisodeBasedSource::EndEpisode() {
   policy_ = nullptr;
   sink_ = nullptr;
   return s;
+}
+
+void EpisodeBasedSource::AbandonEpisode() {
+  world_ = nullptr;
+  policy_ = nullptr;
+  sink_ = nullptr;
 }
 
 FixedThetaSource::FixedThetaSource(const bt::ParameterSpace& space, std::vector<double> theta)

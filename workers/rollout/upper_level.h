@@ -39,6 +39,7 @@ struct Transition {
   std::vector<float> next_obs;
   bool terminal = false;
   int an_index = 0;           // the parameterized AN that chose the action (0: episode-based)
+  int index = 0;              // 0-based position in its episode (the replay key with the episode)
 };
 
 // Maps a policy action a in [-1, 1] onto [lo, hi] as SB3 unscales actions.
@@ -76,6 +77,9 @@ class StepBasedSource : public bt::ParameterSource {
   // Closes the open transition after world.Finish() (collects the remaining reward) and hands it
   // to the sink.
   Status EndEpisode();
+  // Ends an episode that failed or was stopped: the open transition is dropped, the sink hears
+  // nothing more.
+  void AbandonEpisode();
   // The transitions of the current/last episode, in order.
   const std::vector<Transition>& transitions() const { return transitions_; }
 
@@ -104,6 +108,7 @@ class EpisodeBasedSource : public bt::ParameterSource {
 
   void BeginEpisode(EpisodeWorld* world, Policy* policy, TransitionSink* sink = nullptr);
   Status EndEpisode();
+  void AbandonEpisode();
   // Empty if no parameterized AN ran.
   const std::vector<Transition>& transitions() const { return transitions_; }
 

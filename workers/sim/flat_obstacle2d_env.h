@@ -11,29 +11,28 @@
 
 #include <span>
 
+#include "workers/rollout/flat_env.h"
 #include "workers/sim/obstacle2d_world.h"
 
 namespace btrl::sim {
 
-struct FlatStep {
-  double reward = 0;       // unscaled
-  bool terminal = false;   // success or collision: no bootstrap
-  bool truncated = false;  // way-point budget spent: bootstrap
-  bool done() const { return terminal || truncated; }
-};
+using rollout::FlatStep;
 
-class FlatObstacle2dEnv {
+class FlatObstacle2dEnv final : public rollout::FlatEnv {
  public:
   static constexpr int kObsDim = 5;
   static constexpr int kActionDim = 2;
 
-  Status Reset(const tasks::Context& c);
-  void Observe(std::span<float> obs) const;
+  int obs_dim() const override { return kObsDim; }
+  int action_dim() const override { return kActionDim; }
+  Status Reset(const tasks::Context& c) override;
+  void Observe(std::span<float> obs) const override;
   // action in [-1, 1]^2 (rescaled to +-0.05 m); must not be called after done().
-  FlatStep Step(std::span<const float> action);
+  FlatStep Step(std::span<const float> action) override;
 
   Obstacle2dWorld& world() { return world_; }
-  tasks::Outcome outcome() const { return world_.outcome(); }
+  tasks::Outcome outcome() const override { return world_.outcome(); }
+  int steps() const override { return world_.steps(); }
 
  private:
   Obstacle2dWorld world_;

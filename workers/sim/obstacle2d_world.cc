@@ -47,6 +47,13 @@ void Obstacle2dWorld::AddReward(double r) {
   episode_return_ += r;
 }
 
+rollout::TraceTable Obstacle2dWorld::Trace() const {
+  rollout::TraceTable t;
+  t.columns = {"x", "z", "d", "reward"};
+  for (const WaypointRecord& w : trace_) t.rows.push_back({w.p.x, w.p.z, w.distance, w.reward});
+  return t;
+}
+
 void Obstacle2dWorld::State(std::span<float> x) const {
   x[0] = static_cast<float>(position_.x);
   x[1] = static_cast<float>(position_.z);

@@ -57,6 +57,10 @@ class Obstacle2dWorld final : public rollout::EpisodeWorld {
   const tasks::Context& context() const override { return context_; }
   int state_dim() const override { return 2; }
   void State(std::span<float> x) const override;
+  std::vector<std::string> StateNames() const override { return {"x", "z"}; }
+  void RecordTrace(bool on) override { record_trace_ = on; }
+  // Columns x, z, d (distance to the obstacle), reward (r_g + r_c) per way-point.
+  rollout::TraceTable Trace() const override;
   double TakeReward() override;
   void AfterTick() override { clock_.AdvanceMicros(kTickMicros); }
   void Finish(bt::NodeStatus root) override;

@@ -3,11 +3,13 @@
 // override the fields they exercise.
 #pragma once
 
+#include <string>
+
 #include "services/train/trainer.h"
 
 namespace btrl::train::testing {
 
-inline TrainOptions TinyOptions(Method method = Method::kBtSac, int episodes = 40, int eval_every = 20) {
+inline TrainOptions TinyOptions(std::string method = "bt-sac", int episodes = 40, int eval_every = 20) {
   TrainOptions o;
   o.method = method;
   o.num_contexts = 3;

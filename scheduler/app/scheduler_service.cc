@@ -1,0 +1,900 @@
+#include "scheduler/app/scheduler_service.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <deque>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+#include <variant>
+
+#include "core/common/logging.h"
+#include "idl/checkpoint.pb.h"
+#include "idl/dds/btrlPubSubTypes.h"
+#include "scheduler/policy/placement.h"
+#include "scheduler/policy/run_progress.h"
+#include "services/common/process.h"
+#include "services/common/topics.h"
+#include "services/config/run_spec.h"
+#include "services/config/sweep_config.h"
+#include "services/train/run_options.h"
+#include "services/train/run_setup.h"
+#include "storage/result_reader.h"
+#include "storage/result_store.h"
+
+namespace btrl::scheduler {
+namespace {
+
+namespace msg = btrl::msg;
+namespace topics = btrl::dds::topics;
+
+using Message = std::variant<msg::WorkerStatus, msg::LearnerStatus, msg::EpisodeSummary, msg::CheckpointChunk,
+                             msg::SweepRequest>;
+
+msg::EpisodeMode ModeOf(WorkKind k) {
+  switch (k) {
+    case WorkKind::kEvalCurve: return msg::MODE_EVAL_CURVE;
+    case WorkKind::kEvalValidation: return msg::MODE_EVAL_VALIDATION;
+    default: return msg::MODE_TRAIN;
+  }
+}
+
+std::string JsonEscape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) continue;
+    o += c;
+  }
+  return o;
+}
+
+struct Assembly {
+  uint32_t num_chunks = 0, received = 0;
+  std::vector<std::string> parts;
+  uint64_t state_bytes = 0;
+  int64_t first_row = 0, total_rows = 0;
+};
+
+struct RunState {
+  int64_t id = 0, sweep_id = 0;
+  config::RunSpec spec;
+  train::TrainOptions options;
+  std::string cell;  // serialised one-cell SweepConfig
+  int checkpoint_every = 100;
+  train::RunSetup setup;
+  std::unique_ptr<RunProgress> progress;
+  enum Phase { kPending, kPlaced, kDone, kFailed } phase = kPending;
+  std::string learner;
+  uint64_t epoch = 0;
+  bool ready = false;
+  bool started = false;
+  std::map<int64_t, Assembly> chunks;  // by episodes_done
+  std::map<WorkItem, int> failures;
+  std::string last_error;
+};
+
+struct SweepState {
+  int64_t id = 0;
+  std::string name;
+  bool stopped = false;
+  std::vector<int64_t> runs;
+  double started = 0;
+  int64_t episodes_total = 0;
+  std::deque<std::pair<double, int64_t>> rate;  // (time, training episodes done) samples
+};
+
+struct WorkerState {
+  uint64_t incarnation = 0;
+  double last_seen = 0;
+  uint64_t lease = 0;
+  uint64_t episodes_done = 0;
+  double busy = 0;
+  bool alive = true;
+};
+
+struct LearnerView {
+  uint64_t incarnation = 0;
+  double last_seen = 0;
+  int slots = 0;
+  double steps_per_s = 0;
+  std::map<int64_t, uint64_t> hosted;  // run -> epoch, as it reports
+};
+
+struct Lease {
+  int64_t run = 0;
+  WorkItem item;
+  std::string worker;
+  double sent = 0;
+};
+
+}  // namespace
+
+class SchedulerService::Impl {
+ public:
+  explicit Impl(const SchedulerOptions& o) : options_(o) {}
+  ~Impl() { dds_.reset(); }
+  Status Init();
+  Status Run(const std::atomic<bool>* stop);
+
+ private:
+  void Push(Message m) {
+    std::lock_guard<std::mutex> lock(mu_);
+    queue_.push_back(std::move(m));
+    cv_.notify_one();
+  }
+  void Handle(const msg::WorkerStatus& s);
+  void Handle(const msg::LearnerStatus& s);
+  void Handle(const msg::EpisodeSummary& s);
+  void Handle(const msg::CheckpointChunk& c);
+  void Handle(const msg::SweepRequest& r);
+  void Reply(const msg::SweepRequest& r, msg::ReplyCode code, const std::string& message, int64_t sweep);
+  StatusOr<int64_t> Launch(const std::string& text, const std::string& source);
+  Status LoadUnfinished();
+  Status AddRun(int64_t sweep_id, int64_t run_id, const config::RunSpec& spec, const config::SweepConfig& config);
+  void CheckLiveness(double now);
+  void LoseLearner(const std::string& id, const std::string& why);
+  void Unplace(RunState& r);
+  void Place(double now);
+  Status SendPlacement(RunState& r);
+  void Assign(double now);
+  void CancelLease(uint64_t lease_id, bool send);
+  void CommitReady();
+  Status CommitOne(RunState& r, Commit c);
+  void FailRun(RunState& r, const std::string& why);
+  void PublishStatus(double now);
+  Status ResumeProgress(RunState& r);
+
+  SchedulerOptions options_;
+  uint64_t incarnation_ = service::NewIncarnation();
+  std::unique_ptr<storage::ResultStore> store_;
+  std::unique_ptr<dds::Participant> dds_;
+  dds::Writer<msg::EpisodeAssignment> assign_w_;
+  dds::Writer<msg::RunPlacement> place_w_;
+  dds::Writer<msg::CheckpointChunk> chunk_w_;
+  dds::Writer<msg::SweepReply> reply_w_;
+  dds::Writer<msg::SweepStatus> status_w_;
+
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::deque<Message> queue_;
+
+  std::map<int64_t, SweepState> sweeps_;
+  std::map<int64_t, RunState> runs_;
+  std::map<std::string, WorkerState> workers_;
+  std::map<std::string, LearnerView> learners_;
+  std::map<uint64_t, Lease> leases_;
+  uint64_t next_lease_ = 1;
+  uint64_t next_epoch_ = 1;
+  size_t rr_ = 0;
+  uint64_t rejected_summaries_ = 0, rejected_workers_ = 0;
+  std::map<std::pair<std::string, uint64_t>, msg::SweepReply> replies_;
+  double last_status_ = 0, last_maintenance_ = 0;
+};
+
+SchedulerService::SchedulerService(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+SchedulerService::~SchedulerService() = default;
+Status SchedulerService::Run(const std::atomic<bool>* stop) { return impl_->Run(stop); }
+
+StatusOr<std::unique_ptr<SchedulerService>> SchedulerService::Create(const SchedulerOptions& options) {
+  SchedulerOptions o = options;
+  if (o.db.empty()) return InvalidArgumentError("the scheduler needs a results database (--db FILE)");
+  if (o.status_file.empty()) o.status_file = o.db + ".status.json";
+  auto impl = std::make_unique<Impl>(o);
+  BTRL_RETURN_IF_ERROR(impl->Init());
+  return std::unique_ptr<SchedulerService>(new SchedulerService(std::move(impl)));
+}
+
+Status SchedulerService::Impl::Init() {
+  BTRL_ASSIGN_OR_RETURN(store_, storage::ResultStore::Open(options_.db));
+  BTRL_RETURN_IF_ERROR(LoadUnfinished());
+  dds::DdsOptions d = options_.dds;
+  d.name = "btrl scheduler";
+  BTRL_ASSIGN_OR_RETURN(dds_, dds::Participant::Create(d));
+  BTRL_ASSIGN_OR_RETURN(assign_w_, dds_->MakeWriter<msg::EpisodeAssignmentPubSubType>(topics::kAssign, "control"));
+  BTRL_ASSIGN_OR_RETURN(place_w_, dds_->MakeWriter<msg::RunPlacementPubSubType>(topics::kPlacement, "control"));
+  BTRL_ASSIGN_OR_RETURN(chunk_w_, dds_->MakeWriter<msg::CheckpointChunkPubSubType>(topics::kCheckpointDown, "bulk"));
+  BTRL_ASSIGN_OR_RETURN(reply_w_, dds_->MakeWriter<msg::SweepReplyPubSubType>(topics::kSweepReply, "control"));
+  BTRL_ASSIGN_OR_RETURN(status_w_, dds_->MakeWriter<msg::SweepStatusPubSubType>(topics::kSweepStatus, "status"));
+  BTRL_RETURN_IF_ERROR(dds_->MakeReader<msg::WorkerStatusPubSubType>(
+      topics::kWorkerStatus, "status", [this](const msg::WorkerStatus& m, const auto&) { Push(m); }));
+  BTRL_RETURN_IF_ERROR(dds_->MakeReader<msg::LearnerStatusPubSubType>(
+      topics::kLearnerStatus, "status", [this](const msg::LearnerStatus& m, const auto&) { Push(m); }));
+  BTRL_RETURN_IF_ERROR(dds_->MakeReader<msg::EpisodeSummaryPubSubType>(
+      topics::kEpisodeSummary, "control", [this](const msg::EpisodeSummary& m, const auto&) { Push(m); }));
+  BTRL_RETURN_IF_ERROR(dds_->MakeReader<msg::CheckpointChunkPubSubType>(
+      topics::kCheckpointUp, "bulk", [this](const msg::CheckpointChunk& m, const auto&) { Push(m); }));
+  BTRL_RETURN_IF_ERROR(dds_->MakeReader<msg::SweepRequestPubSubType>(
+      topics::kSweepRequest, "control", [this](const msg::SweepRequest& m, const auto&) { Push(m); }));
+  return Status::Ok();
+}
+
+Status SchedulerService::Impl::AddRun(int64_t sweep_id, int64_t run_id, const config::RunSpec& spec,
+                                      const config::SweepConfig& config) {
+  RunState r;
+  r.id = run_id;
+  r.sweep_id = sweep_id;
+  r.spec = spec;
+  BTRL_ASSIGN_OR_RETURN(r.options, train::TrainOptionsFor(config, spec));
+  r.checkpoint_every = config.checkpoint_every();
+  r.cell = train::SweepConfigFor(r.options, r.checkpoint_every).SerializeAsString();
+  BTRL_ASSIGN_OR_RETURN(r.setup, train::BuildRunSetup(r.options));
+  BTRL_RETURN_IF_ERROR(store_->SetContexts(run_id, storage::ContextSetKind::kTraining, r.setup.plan.training));
+  BTRL_RETURN_IF_ERROR(store_->SetContexts(run_id, storage::ContextSetKind::kValidation, r.setup.plan.validation));
+  auto [it, inserted] = runs_.emplace(run_id, std::move(r));
+  BTRL_RETURN_IF_ERROR(ResumeProgress(it->second));
+  sweeps_[sweep_id].runs.push_back(run_id);
+  sweeps_[sweep_id].episodes_total += it->second.options.episodes;
+  return Status::Ok();
+}
+
+// (Re)starts a run's bookkeeping from its newest committed checkpoint, dropping anything after it.
+Status SchedulerService::Impl::ResumeProgress(RunState& r) {
+  BTRL_ASSIGN_OR_RETURN(auto stored, store_->LatestCheckpoint(r.id));
+  int64_t committed = 0;
+  std::vector<CurveResult> curve;
+  if (stored.has_value()) {
+    checkpoint::TrainerCheckpoint c;
+    if (!c.ParseFromString(stored->state)) {
+      return DataLossError("run " + std::to_string(r.id) + ": its checkpoint does not parse");
+    }
+    BTRL_RETURN_IF_ERROR(train::CheckCheckpointMatches(c, r.options));
+    committed = stored->episode;
+    for (const auto& p : c.curve()) curve.push_back({p.episode(), p.mean_return(), p.collisions(), p.successes()});
+  }
+  BTRL_RETURN_IF_ERROR(store_->DiscardAfter(r.id, static_cast<int>(committed)));
+  RunShape shape{r.options.episodes, r.options.eval_every, r.options.num_contexts, r.options.num_validation};
+  r.progress = std::make_unique<RunProgress>(shape, committed, std::move(curve));
+  r.chunks.clear();
+  return Status::Ok();
+}
+
+Status SchedulerService::Impl::LoadUnfinished() {
+  BTRL_ASSIGN_OR_RETURN(auto reader, storage::ResultReader::Open(options_.db));
+  BTRL_ASSIGN_OR_RETURN(auto sweeps, reader->Sweeps());
+  for (const storage::SweepInfo& sw : sweeps) {
+    if (!sw.finished_at.empty()) continue;
+    auto cfg = config::SweepConfigFromText(sw.config_text, "sweep " + std::to_string(sw.id));
+    if (!cfg.ok()) {
+      BTRL_LOG(WARNING) << "scheduler: sweep " << sw.id << " has a config this btrl cannot read: " << cfg.status();
+      continue;
+    }
+    storage::RunFilter f;
+    f.sweep = sw.id;
+    BTRL_ASSIGN_OR_RETURN(auto runs, reader->Runs(f));
+    SweepState& s = sweeps_[sw.id];
+    s.id = sw.id;
+    s.name = sw.name;
+    s.started = service::MonotonicSeconds();
+    for (const storage::RunInfo& ri : runs) {
+      if (ri.status == "finished" || ri.status == "failed") {
+        s.runs.push_back(ri.id);
+        RunState done;
+        done.id = ri.id;
+        done.sweep_id = sw.id;
+        done.phase = ri.status == "finished" ? RunState::kDone : RunState::kFailed;
+        runs_.emplace(ri.id, std::move(done));
+        continue;
+      }
+      config::RunSpec spec{ri.record.task, ri.record.method, ri.record.num_contexts, ri.record.num_actions,
+                           ri.record.seed_index, ri.record.seed};
+      if (Status st = AddRun(sw.id, ri.id, spec, cfg->config); !st.ok()) {
+        BTRL_LOG(WARNING) << "scheduler: run " << ri.id << " cannot resume: " << st;
+      }
+    }
+    BTRL_LOG(INFO) << "scheduler: sweep " << sw.id << " (" << sw.name << ") resumes with " << s.runs.size() << " runs";
+  }
+  return Status::Ok();
+}
+
+StatusOr<int64_t> SchedulerService::Impl::Launch(const std::string& text, const std::string& source) {
+  BTRL_ASSIGN_OR_RETURN(config::LoadedSweepConfig loaded, config::SweepConfigFromText(text, source));
+  BTRL_ASSIGN_OR_RETURN(std::vector<config::RunSpec> specs, config::ExpandRuns(loaded.config));
+  // Every run must build before anything is written: a bad cell leaves no half-made sweep.
+  for (const config::RunSpec& spec : specs) {
+    BTRL_ASSIGN_OR_RETURN(train::TrainOptions o, train::TrainOptionsFor(loaded.config, spec));
+    BTRL_RETURN_IF_ERROR(train::BuildRunSetup(o).status());
+  }
+  BTRL_ASSIGN_OR_RETURN(int64_t sweep, store_->CreateSweep(loaded.config.name(), text));
+  SweepState& s = sweeps_[sweep];
+  s.id = sweep;
+  s.name = loaded.config.name();
+  s.started = service::MonotonicSeconds();
+  for (const config::RunSpec& spec : specs) {
+    const rollout::SeedPlan seeds = rollout::DeriveSeeds(spec.seed, spec.num_contexts);
+    storage::RunRecord rec{sweep, spec.task, spec.method, spec.num_contexts, spec.num_actions, spec.seed_index,
+                           spec.seed, rollout::SeedsJson(spec.seed, seeds)};
+    BTRL_ASSIGN_OR_RETURN(int64_t run, store_->FindOrCreateRun(rec));
+    BTRL_RETURN_IF_ERROR(AddRun(sweep, run, spec, loaded.config));
+  }
+  BTRL_LOG(INFO) << "scheduler: sweep " << sweep << " (" << s.name << ") launched with " << specs.size() << " runs";
+  return sweep;
+}
+
+void SchedulerService::Impl::Reply(const msg::SweepRequest& r, msg::ReplyCode code, const std::string& message,
+                                   int64_t sweep) {
+  msg::SweepReply rep;
+  rep.protocol(msg::kProtocolVersion);
+  rep.client_id(r.client_id().to_string());
+  rep.request_id(r.request_id());
+  rep.code(code);
+  rep.message(message.substr(0, 2047));
+  rep.sweep_id(sweep);
+  reply_w_.Write(rep);
+  replies_[{r.client_id().to_string(), r.request_id()}] = rep;
+}
+
+void SchedulerService::Impl::Handle(const msg::SweepRequest& r) {
+  // Clients resend until they hear back (the reply may beat discovery); answer a resend with the
+  // same reply instead of acting twice.
+  auto seen = replies_.find({r.client_id().to_string(), r.request_id()});
+  if (seen != replies_.end()) {
+    reply_w_.Write(seen->second);
+    return;
+  }
+  if (r.protocol() != msg::kProtocolVersion) {
+    return Reply(r, msg::REPLY_REJECTED, "protocol version " + std::to_string(r.protocol()) + " is not spoken here", 0);
+  }
+  switch (r.command()) {
+    case msg::SWEEP_LAUNCH: {
+      auto id = Launch(r.config_text(), r.config_source().to_string().empty() ? "sweep config" : r.config_source().to_string());
+      if (!id.ok()) return Reply(r, msg::REPLY_REJECTED, id.status().message(), 0);
+      return Reply(r, msg::REPLY_OK, "sweep " + std::to_string(*id) + " launched", *id);
+    }
+    case msg::SWEEP_STOP:
+    case msg::SWEEP_RESUME: {
+      auto it = sweeps_.find(r.sweep_id());
+      if (it == sweeps_.end()) {
+        return Reply(r, msg::REPLY_REJECTED, "no unfinished sweep " + std::to_string(r.sweep_id()), 0);
+      }
+      const bool stop = r.command() == msg::SWEEP_STOP;
+      it->second.stopped = stop;
+      if (stop) {
+        for (int64_t id : it->second.runs) {
+          RunState& run = runs_[id];
+          if (run.phase == RunState::kPlaced) Unplace(run);
+        }
+      }
+      return Reply(r, msg::REPLY_OK, std::string("sweep ") + std::to_string(r.sweep_id()) + (stop ? " stopped" : " resumed"),
+                   r.sweep_id());
+    }
+    case msg::SWEEP_STATUS:
+      return Reply(r, msg::REPLY_OK, "see " + options_.status_file, r.sweep_id());
+  }
+}
+
+void SchedulerService::Impl::Handle(const msg::WorkerStatus& s) {
+  if (s.protocol() != msg::kProtocolVersion) return;
+  const double now = service::MonotonicSeconds();
+  auto it = workers_.find(s.worker_id().to_string());
+  if (it != workers_.end() && it->second.alive && it->second.incarnation != s.incarnation() &&
+      now - it->second.last_seen < options_.worker_timeout_s) {
+    // Another live process claims this id: refuse the newcomer, keep the holder.
+    ++rejected_workers_;
+    BTRL_LOG(WARNING) << "scheduler: refusing worker '" << s.worker_id().to_string() << "' (pid " << s.pid() << " on " << s.host().to_string()
+                      << "): the id is held by a live worker";
+    return;
+  }
+  WorkerState& w = workers_[s.worker_id().to_string()];
+  if (w.incarnation != s.incarnation()) {
+    if (w.lease != 0) CancelLease(w.lease, false);
+    w = WorkerState{};
+    w.incarnation = s.incarnation();
+    (void)store_->RecordWorker(s.worker_id().to_string(), s.host().to_string(), s.pid());
+  }
+  w.last_seen = now;
+  w.alive = true;
+  w.episodes_done = s.episodes_done();
+  w.busy = s.busy_fraction();
+}
+
+void SchedulerService::Impl::Handle(const msg::LearnerStatus& s) {
+  if (s.protocol() != msg::kProtocolVersion) return;
+  auto it = learners_.find(s.learner_id().to_string());
+  if (it != learners_.end() && it->second.incarnation != s.incarnation()) {
+    LoseLearner(s.learner_id().to_string(), "it restarted");
+  }
+  LearnerView& l = learners_[s.learner_id().to_string()];
+  l.incarnation = s.incarnation();
+  l.last_seen = service::MonotonicSeconds();
+  l.slots = s.slots();
+  l.steps_per_s = s.gradient_steps_per_s();
+  l.hosted.clear();
+  if (s.scheduler_incarnation() == incarnation_) {
+    for (const msg::HostedRun& h : s.runs()) l.hosted[h.run_id()] = h.run_epoch();
+  }
+  for (auto& [id, r] : runs_) {
+    if (r.phase == RunState::kPlaced && r.learner == s.learner_id().to_string() && !r.ready) {
+      auto h = l.hosted.find(id);
+      if (h != l.hosted.end() && h->second == r.epoch) r.ready = true;
+    }
+  }
+}
+
+void SchedulerService::Impl::Handle(const msg::EpisodeSummary& s) {
+  auto it = leases_.find(s.lease_id());
+  if (s.protocol() != msg::kProtocolVersion || it == leases_.end() || it->second.worker != s.worker_id().to_string() ||
+      workers_[s.worker_id().to_string()].incarnation != s.worker_incarnation() || it->second.run != s.run_id()) {
+    ++rejected_summaries_;
+    return;
+  }
+  const Lease lease = it->second;
+  leases_.erase(it);
+  WorkerState& w = workers_[s.worker_id().to_string()];
+  if (w.lease == s.lease_id()) w.lease = 0;
+  auto rit = runs_.find(lease.run);
+  if (rit == runs_.end() || rit->second.progress == nullptr) return;
+  RunState& r = rit->second;
+  if (s.run_epoch() != r.epoch) {
+    ++rejected_summaries_;
+    return;
+  }
+  if (s.failed()) {
+    r.progress->Lost(lease.item);
+    r.last_error = s.error().to_string();
+    if (++r.failures[lease.item] >= options_.max_item_failures) {
+      FailRun(r, "an episode failed " + std::to_string(options_.max_item_failures) + " times; last: " + s.error().to_string());
+    }
+    return;
+  }
+  if (lease.item.kind == WorkKind::kTrain) {
+    TrainResult t;
+    t.episode = s.episode();
+    t.context_index = s.context_index();
+    t.episode_return = s.episode_return();
+    t.outcome = s.outcome().to_string();
+    t.steps = s.steps();
+    t.transitions = s.transitions();
+    t.env_steps = s.env_steps();
+    t.gradient_steps = s.gradient_steps();
+    t.worker = s.worker_id().to_string();
+    t.wall_ms = s.wall_ms();
+    if (!r.progress->CompleteTrain(t)) ++rejected_summaries_;
+  } else {
+    EvalResult e{s.context_index(), s.episode_return(), s.outcome().to_string(), s.steps()};
+    if (!r.progress->CompleteEval(lease.item, e)) ++rejected_summaries_;
+  }
+}
+
+void SchedulerService::Impl::Handle(const msg::CheckpointChunk& c) {
+  auto it = runs_.find(c.run_id());
+  if (c.protocol() != msg::kProtocolVersion || it == runs_.end() || it->second.epoch != c.run_epoch() ||
+      it->second.progress == nullptr || c.num_chunks() == 0 || c.chunk() >= c.num_chunks()) {
+    return;
+  }
+  RunState& r = it->second;
+  Assembly& a = r.chunks[c.episodes_done()];
+  if (a.num_chunks == 0) {
+    a.num_chunks = c.num_chunks();
+    a.parts.resize(c.num_chunks());
+    a.state_bytes = c.state_bytes();
+    a.first_row = c.replay_first_row();
+    a.total_rows = c.replay_total_rows();
+  }
+  if (a.parts[c.chunk()].empty() && !c.data().empty()) {
+    a.parts[c.chunk()].assign(reinterpret_cast<const char*>(c.data().data()), c.data().size());
+    ++a.received;
+  }
+  if (a.received < a.num_chunks) return;
+  std::string all;
+  for (const std::string& p : a.parts) all += p;
+  PendingCheckpoint pc;
+  pc.episodes_done = c.episodes_done();
+  pc.learner_state = all.substr(0, std::min<size_t>(a.state_bytes, all.size()));
+  pc.replay_rows = all.size() > a.state_bytes ? all.substr(a.state_bytes) : std::string();
+  pc.replay_first_row = a.first_row;
+  pc.replay_total_rows = a.total_rows;
+  r.chunks.erase(c.episodes_done());
+  r.progress->OfferCheckpoint(std::move(pc));
+}
+
+void SchedulerService::Impl::CancelLease(uint64_t lease_id, bool send) {
+  auto it = leases_.find(lease_id);
+  if (it == leases_.end()) return;
+  auto r = runs_.find(it->second.run);
+  if (r != runs_.end() && r->second.progress != nullptr) r->second.progress->Lost(it->second.item);
+  auto w = workers_.find(it->second.worker);
+  if (send && w != workers_.end()) {
+    msg::EpisodeAssignment a;
+    a.protocol(msg::kProtocolVersion);
+    a.worker_id(it->second.worker);
+    a.worker_incarnation(w->second.incarnation);
+    a.scheduler_incarnation(incarnation_);
+    a.lease_id(lease_id);
+    a.cancel(true);
+    assign_w_.Write(a);
+  }
+  if (w != workers_.end() && w->second.lease == lease_id) w->second.lease = 0;
+  leases_.erase(it);
+}
+
+void SchedulerService::Impl::Unplace(RunState& r) {
+  std::vector<uint64_t> cancel;
+  for (const auto& [id, l] : leases_) {
+    if (l.run == r.id) cancel.push_back(id);
+  }
+  for (uint64_t id : cancel) CancelLease(id, true);
+  if (!r.learner.empty()) {
+    msg::RunPlacement p;
+    p.protocol(msg::kProtocolVersion);
+    p.learner_id(r.learner);
+    p.scheduler_incarnation(incarnation_);
+    p.run_id(r.id);
+    p.drop(true);
+    place_w_.Write(p);
+  }
+  r.phase = RunState::kPending;
+  r.ready = false;
+  r.learner.clear();
+  if (Status s = ResumeProgress(r); !s.ok()) FailRun(r, s.message());
+}
+
+void SchedulerService::Impl::LoseLearner(const std::string& id, const std::string& why) {
+  int moved = 0;
+  for (auto& [run_id, r] : runs_) {
+    if (r.phase == RunState::kPlaced && r.learner == id) {
+      r.learner.clear();  // nothing to tell a learner that is gone
+      Unplace(r);
+      ++moved;
+    }
+  }
+  learners_.erase(id);
+  BTRL_LOG(WARNING) << "scheduler: learner " << id << " lost (" << why << "); " << moved
+                    << " runs go back to their last checkpoint";
+}
+
+void SchedulerService::Impl::CheckLiveness(double now) {
+  for (auto& [id, w] : workers_) {
+    if (w.alive && now - w.last_seen > options_.worker_timeout_s) {
+      w.alive = false;
+      if (w.lease != 0) {
+        BTRL_LOG(WARNING) << "scheduler: worker " << id << " went silent; its episode is handed out again";
+        CancelLease(w.lease, false);
+      }
+    }
+  }
+  std::vector<std::string> lost;
+  for (const auto& [id, l] : learners_) {
+    if (now - l.last_seen > options_.learner_timeout_s) lost.push_back(id);
+  }
+  for (const std::string& id : lost) LoseLearner(id, "silent for " + std::to_string(options_.learner_timeout_s) + " s");
+}
+
+Status SchedulerService::Impl::SendPlacement(RunState& r) {
+  r.epoch = next_epoch_++;
+  std::string state, rows;
+  int64_t resume = r.progress->committed();
+  if (resume > 0) {
+    BTRL_ASSIGN_OR_RETURN(auto stored, store_->LatestCheckpoint(r.id));
+    if (!stored.has_value() || stored->episode != resume) {
+      return DataLossError("run " + std::to_string(r.id) + ": checkpoint " + std::to_string(resume) + " is gone");
+    }
+    checkpoint::TrainerCheckpoint c;
+    if (!c.ParseFromString(stored->state)) return DataLossError("run " + std::to_string(r.id) + ": checkpoint does not parse");
+    state = c.learner().SerializeAsString();
+    const int64_t live = std::max<int64_t>(0, stored->replay_rows - stored->replay_capacity);
+    BTRL_ASSIGN_OR_RETURN(rows, store_->ReadReplayRows(r.id, live, stored->replay_rows));
+  }
+  msg::RunPlacement p;
+  p.protocol(msg::kProtocolVersion);
+  p.learner_id(r.learner);
+  p.scheduler_incarnation(incarnation_);
+  p.run_id(r.id);
+  p.run_epoch(r.epoch);
+  p.run_options(std::vector<uint8_t>(r.cell.begin(), r.cell.end()));
+  p.checkpoint_every(r.checkpoint_every);
+  p.resume_episode(resume);
+  const std::string all = state + rows;
+  p.checkpoint_bytes(all.size());
+  place_w_.Write(p);
+  if (resume > 0) {
+    const size_t n = std::max<size_t>(1, (all.size() + topics::kChunkBytes - 1) / topics::kChunkBytes);
+    for (size_t k = 0; k < n; ++k) {
+      msg::CheckpointChunk m;
+      m.protocol(msg::kProtocolVersion);
+      m.learner_id(r.learner);
+      m.run_id(r.id);
+      m.run_epoch(r.epoch);
+      m.episodes_done(resume);
+      m.state_bytes(state.size());
+      m.chunk(static_cast<uint32_t>(k));
+      m.num_chunks(static_cast<uint32_t>(n));
+      const size_t from = k * topics::kChunkBytes;
+      const size_t len = std::min(topics::kChunkBytes, all.size() - std::min(all.size(), from));
+      m.data().assign(all.begin() + from, all.begin() + from + len);
+      chunk_w_.Write(m);
+    }
+  }
+  if (!r.started) {
+    BTRL_RETURN_IF_ERROR(store_->MarkRunStarted(r.id));
+    r.started = true;
+  }
+  return Status::Ok();
+}
+
+void SchedulerService::Impl::Place(double now) {
+  std::vector<int64_t> pending;
+  for (auto& [id, r] : runs_) {
+    if (r.phase == RunState::kPending && r.progress != nullptr && !sweeps_[r.sweep_id].stopped) pending.push_back(id);
+  }
+  if (pending.empty()) return;
+  std::vector<LearnerSlots> slots;
+  for (const auto& [id, l] : learners_) {
+    int hosted = 0;
+    for (const auto& [rid, r] : runs_) hosted += r.phase == RunState::kPlaced && r.learner == id;
+    slots.push_back({id, l.slots, hosted});
+  }
+  for (const auto& [run_id, learner] : PlaceRuns(pending, slots)) {
+    RunState& r = runs_[run_id];
+    r.learner = learner;
+    r.phase = RunState::kPlaced;
+    r.ready = false;
+    if (Status s = SendPlacement(r); !s.ok()) FailRun(r, s.message());
+  }
+}
+
+void SchedulerService::Impl::Assign(double now) {
+  std::vector<RunState*> ready;
+  for (auto& [id, r] : runs_) {
+    if (r.phase == RunState::kPlaced && r.ready && !sweeps_[r.sweep_id].stopped) ready.push_back(&r);
+  }
+  if (ready.empty()) return;
+  for (auto& [wid, w] : workers_) {
+    if (!w.alive || w.lease != 0) continue;
+    // Evaluation work first (it runs in parallel), then training, round-robin over runs.
+    RunState* pick = nullptr;
+    WorkItem item;
+    for (int pass = 0; pass < 2 && pick == nullptr; ++pass) {
+      for (size_t k = 0; k < ready.size() && pick == nullptr; ++k) {
+        RunState* r = ready[(rr_ + k) % ready.size()];
+        auto items = r->progress->Ready(1);
+        if (items.empty()) continue;
+        if (pass == 0 && items[0].kind == WorkKind::kTrain) continue;
+        pick = r;
+        item = items[0];
+      }
+    }
+    if (pick == nullptr) return;
+    ++rr_;
+    const uint64_t lease_id = next_lease_++ ^ (incarnation_ << 32);
+    msg::EpisodeAssignment a;
+    a.protocol(msg::kProtocolVersion);
+    a.worker_id(wid);
+    a.worker_incarnation(w.incarnation);
+    a.scheduler_incarnation(incarnation_);
+    a.lease_id(lease_id);
+    a.sweep_id(pick->sweep_id);
+    a.run_id(pick->id);
+    a.run_epoch(pick->epoch);
+    a.learner_id(pick->learner);
+    a.mode(ModeOf(item.kind));
+    const rollout::RunPlan& plan = pick->setup.plan;
+    if (item.kind == WorkKind::kTrain) {
+      a.episode(item.episode);
+      item.context_index = 0;
+      const int c = plan.ContextIndexForEpisode(item.episode);
+      a.context_index(c);
+      a.context_values(plan.training[c]);
+    } else {
+      a.eval_version(item.episode);
+      a.context_index(item.context_index);
+      a.context_values(item.kind == WorkKind::kEvalCurve ? plan.training[item.context_index]
+                                                         : plan.validation[item.context_index]);
+    }
+    a.run_options(std::vector<uint8_t>(pick->cell.begin(), pick->cell.end()));
+    pick->progress->Leased(item);
+    leases_[lease_id] = {pick->id, item, wid, now};
+    w.lease = lease_id;
+    assign_w_.Write(a);
+  }
+}
+
+Status SchedulerService::Impl::CommitOne(RunState& r, Commit c) {
+  checkpoint::TrainerCheckpoint tc;
+  tc.set_layout_version(train::kCheckpointLayoutVersion);
+  tc.set_options_fingerprint(train::OptionsFingerprint(r.options));
+  tc.set_episodes_done(static_cast<int32_t>(c.checkpoint.episodes_done));
+  if (!tc.mutable_learner()->ParseFromString(c.checkpoint.learner_state)) {
+    return DataLossError("run " + std::to_string(r.id) + ": the learner's checkpoint does not parse");
+  }
+  for (const CurveResult& p : c.full_curve) {
+    auto* q = tc.add_curve();
+    q->set_episode(static_cast<int32_t>(p.episode));
+    q->set_mean_return(p.mean_return);
+    q->set_collisions(p.collisions);
+    q->set_successes(p.successes);
+  }
+  storage::CheckpointWrite w;
+  w.episode = static_cast<int>(c.checkpoint.episodes_done);
+  w.state = tc.SerializeAsString();
+  for (const TrainResult& t : c.episodes) {
+    w.episodes.push_back({static_cast<int>(t.episode), t.context_index, t.episode_return, t.outcome, t.steps,
+                          t.transitions, t.worker, t.wall_ms});
+  }
+  for (const CurveResult& p : c.curve) {
+    w.curve.push_back({static_cast<int>(p.episode), p.mean_return, p.collisions, p.successes});
+  }
+  w.replay_first_row = c.checkpoint.replay_first_row;
+  w.replay_total_rows = c.checkpoint.replay_total_rows;
+  w.replay_num_rows = c.checkpoint.replay_total_rows - c.checkpoint.replay_first_row;
+  w.replay_data = std::move(c.checkpoint.replay_rows);
+  w.replay_capacity = r.options.buffer_size;
+  return store_->CommitCheckpoint(r.id, w);
+}
+
+void SchedulerService::Impl::FailRun(RunState& r, const std::string& why) {
+  BTRL_LOG(ERROR) << "scheduler: run " << r.id << " failed: " << why;
+  std::vector<uint64_t> cancel;
+  for (const auto& [id, l] : leases_) {
+    if (l.run == r.id) cancel.push_back(id);
+  }
+  for (uint64_t id : cancel) CancelLease(id, true);
+  (void)store_->MarkRunFailed(r.id, why);
+  r.phase = RunState::kFailed;
+  r.progress.reset();
+}
+
+void SchedulerService::Impl::CommitReady() {
+  for (auto& [id, r] : runs_) {
+    if (r.progress == nullptr || (r.phase != RunState::kPlaced && r.phase != RunState::kPending)) continue;
+    while (auto c = r.progress->TakeCommit()) {
+      if (Status s = CommitOne(r, std::move(*c)); !s.ok()) {
+        FailRun(r, "committing a checkpoint: " + s.message());
+        break;
+      }
+    }
+    if (r.progress != nullptr && r.progress->Finished()) {
+      std::vector<storage::EvaluationRow> rows;
+      const auto v = *r.progress->Validation();
+      for (const EvalResult& e : v) {
+        rows.push_back({e.context_index, r.setup.plan.validation[e.context_index], e.episode_return, e.outcome, e.steps});
+      }
+      if (Status s = store_->FinishRun(r.id, rows); !s.ok()) {
+        FailRun(r, "finishing: " + s.message());
+        continue;
+      }
+      Unplace(r);  // drop it from its learner
+      r.phase = RunState::kDone;
+      r.progress.reset();
+      BTRL_LOG(INFO) << "scheduler: run " << r.id << " finished";
+    }
+  }
+  for (auto& [sid, s] : sweeps_) {
+    bool all = !s.runs.empty();
+    for (int64_t id : s.runs) all = all && (runs_[id].phase == RunState::kDone || runs_[id].phase == RunState::kFailed);
+    if (all && s.episodes_total >= 0) {
+      (void)store_->FinishSweep(sid);
+      s.episodes_total = -1;  // finished marker
+      BTRL_LOG(INFO) << "scheduler: sweep " << sid << " finished";
+    }
+  }
+}
+
+void SchedulerService::Impl::PublishStatus(double now) {
+  std::ostringstream js;
+  js << "{\"scheduler_pid\":" << getpid() << ",\"updated_unix\":" << service::WallNanos() / 1000000000ull
+     << ",\"sweeps\":[";
+  bool first_sweep = true;
+  for (auto& [sid, s] : sweeps_) {
+    msg::SweepStatus st;
+    st.protocol(msg::kProtocolVersion);
+    st.sweep_id(sid);
+    st.name(s.name.substr(0, 255));
+    int pending = 0, running = 0, done = 0, failed = 0;
+    int64_t episodes = 0, total = 0;
+    for (int64_t id : s.runs) {
+      const RunState& r = runs_[id];
+      switch (r.phase) {
+        case RunState::kPending: ++pending; break;
+        case RunState::kPlaced: ++running; break;
+        case RunState::kDone: ++done; break;
+        case RunState::kFailed: ++failed; break;
+      }
+      if (r.progress != nullptr) {
+        episodes += r.progress->train_done();
+        total += r.options.episodes;
+      } else if (r.phase == RunState::kDone) {
+        episodes += r.options.episodes;
+        total += r.options.episodes;
+      }
+    }
+    s.rate.push_back({now, episodes});
+    while (s.rate.size() > 2 && now - s.rate.front().first > 10.0) s.rate.pop_front();
+    const double dt = s.rate.back().first - s.rate.front().first;
+    const double eps = dt > 0.5 ? (s.rate.back().second - s.rate.front().second) / dt : 0;
+    const double eta = eps > 0 ? (total - episodes) / eps : -1;
+    st.runs_total(static_cast<int32_t>(s.runs.size()));
+    st.runs_pending(pending);
+    st.runs_running(running);
+    st.runs_done(done);
+    st.runs_failed(failed);
+    st.stopped(s.stopped);
+    st.episodes_done(episodes);
+    st.episodes_total(total);
+    st.episodes_per_s(eps);
+    st.eta_s(eta);
+    st.wall_s(now - s.started);
+    st.rejected_summaries(rejected_summaries_);
+    st.rejected_workers(rejected_workers_);
+    js << (first_sweep ? "" : ",") << "{\"id\":" << sid << ",\"name\":\"" << JsonEscape(s.name)
+       << "\",\"runs\":" << s.runs.size() << ",\"pending\":" << pending << ",\"running\":" << running
+       << ",\"done\":" << done << ",\"failed\":" << failed << ",\"stopped\":" << (s.stopped ? "true" : "false")
+       << ",\"episodes_done\":" << episodes << ",\"episodes_total\":" << total << ",\"episodes_per_s\":" << eps
+       << ",\"eta_s\":" << eta << ",\"wall_s\":" << (now - s.started) << "}";
+    first_sweep = false;
+    for (const auto& [lid, l] : learners_) {
+      msg::SlotLoad sl;
+      sl.learner_id(lid);
+      sl.slots(l.slots);
+      sl.runs(static_cast<int32_t>(l.hosted.size()));
+      sl.gradient_steps_per_s(l.steps_per_s);
+      st.slots().push_back(sl);
+    }
+    for (const auto& [wid, w] : workers_) {
+      msg::WorkerLoad wl;
+      wl.worker_id(wid);
+      wl.alive(w.alive);
+      wl.busy_fraction(w.busy);
+      wl.episodes_done(w.episodes_done);
+      st.workers().push_back(wl);
+    }
+    status_w_.Write(st);
+  }
+  js << "],\"learners\":[";
+  bool first = true;
+  for (const auto& [lid, l] : learners_) {
+    js << (first ? "" : ",") << "{\"id\":\"" << JsonEscape(lid) << "\",\"slots\":" << l.slots
+       << ",\"runs\":" << l.hosted.size() << ",\"gradient_steps_per_s\":" << l.steps_per_s << "}";
+    first = false;
+  }
+  js << "],\"workers\":[";
+  first = true;
+  for (const auto& [wid, w] : workers_) {
+    js << (first ? "" : ",") << "{\"id\":\"" << JsonEscape(wid) << "\",\"alive\":" << (w.alive ? "true" : "false")
+       << ",\"busy\":" << w.busy << ",\"episodes\":" << w.episodes_done << "}";
+    first = false;
+  }
+  js << "],\"rejected_summaries\":" << rejected_summaries_ << ",\"rejected_workers\":" << rejected_workers_ << "}\n";
+  const std::string tmp = options_.status_file + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << js.str();
+  }
+  std::rename(tmp.c_str(), options_.status_file.c_str());
+}
+
+Status SchedulerService::Impl::Run(const std::atomic<bool>* stop) {
+  BTRL_LOG(INFO) << "scheduler: results in " << options_.db << ", DDS domain " << options_.dds.domain_id
+                 << ", status in " << options_.status_file;
+  while (!(stop != nullptr && stop->load())) {
+    std::deque<Message> batch;
+    {
+      std::unique_lock<std::mutex> lock(mu_);
+      cv_.wait_for(lock, std::chrono::milliseconds(20), [&] { return !queue_.empty(); });
+      batch.swap(queue_);
+    }
+    for (Message& m : batch) std::visit([this](auto& v) { Handle(v); }, m);
+    const double now = service::MonotonicSeconds();
+    if (now - last_maintenance_ > 0.1) {
+      CheckLiveness(now);
+      Place(now);
+      last_maintenance_ = now;
+    }
+    CommitReady();
+    Assign(now);
+    if (now - last_status_ > 0.5) {
+      PublishStatus(now);
+      last_status_ = now;
+    }
+  }
+  PublishStatus(service::MonotonicSeconds());
+  return Status::Ok();
+}
+
+}  // namespace btrl::scheduler

@@ -1,0 +1,17 @@
+// The DDS flags every service command shares (--domain, --dds-profile, --dds-profiles-file).
+#pragma once
+
+#include "services/cli/flags.h"
+#include "services/common/dds.h"
+
+namespace btrl::cli {
+
+inline void AddDdsFlags(Flags& f, dds::DdsOptions* o) {
+  o->domain_id = dds::DomainFromEnvironment();
+  f.Int("domain", &o->domain_id, "DDS domain id (default $BTRL_DDS_DOMAIN or 73)");
+  f.String("dds-profile", &o->participant_profile,
+           "DDS participant profile: btrl_local (one host, shared memory + loopback) | btrl_net (UDPv4 between hosts)");
+  f.String("dds-profiles-file", &o->profiles_file, "QoS profile XML instead of the built-in deploy/dds/btrl_profiles.xml");
+}
+
+}  // namespace btrl::cli

@@ -1,0 +1,165 @@
+// `btrl up`: the embedded single-host service. Starts the scheduler, a learner (one slot per core)
+// and workers as supervised child processes on one DDS domain (shared memory + loopback only),
+// restarts a child that dies, and stops them all cleanly on Ctrl-C / SIGTERM. Each child logs to
+// <log-dir>/<name>.log.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <thread>
+
+#include "core/common/logging.h"
+#include "services/cli/commands.h"
+#include "services/cli/service_flags.h"
+#include "services/common/process.h"
+
+namespace btrl::cli {
+namespace {
+
+struct Child {
+  std::string name;
+  std::vector<std::string> args;  // after the program
+  pid_t pid = -1;
+  int restarts = 0;
+  double started = 0;
+};
+
+std::string SelfPath() {
+  std::error_code ec;
+  auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string("btrl") : p.string();
+}
+
+pid_t Spawn(const std::string& self, const Child& c, const std::string& log_dir) {
+  const std::string log = log_dir + "/" + c.name + ".log";
+  pid_t pid = fork();
+  if (pid != 0) return pid;
+  // Child: its own process group, so a Ctrl-C at the terminal reaches `up` only, which then stops
+  // the children in order.
+  setpgid(0, 0);
+  const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  if (fd >= 0) {
+    dup2(fd, STDOUT_FILENO);
+    dup2(fd, STDERR_FILENO);
+    close(fd);
+  }
+  std::vector<char*> argv;
+  argv.push_back(const_cast<char*>(self.c_str()));
+  for (const std::string& a : c.args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  execv(self.c_str(), argv.data());
+  std::fprintf(stderr, "btrl up: cannot exec %s: %s\n", self.c_str(), std::strerror(errno));
+  _exit(127);
+}
+
+}  // namespace
+
+int UpCommand(const std::vector<std::string>& args) {
+  std::string db = "btrl.db", log_dir;
+  int slots = 0, workers = 0;
+  dds::DdsOptions d;
+  Flags f("up");
+  f.String("db", &db, "the results database");
+  f.Int("slots", &slots, "learner slots (runs trained at once; 0: one per core)");
+  f.Int("workers", &workers, "simulation workers (0: slots + 1)");
+  f.String("log-dir", &log_dir, "per-process logs (default <db>.logs)");
+  AddDdsFlags(f, &d);
+  if (auto exit_code = f.ParseCommandLine(args)) return *exit_code;
+  if (!f.positional().empty()) return Fail("up", "unexpected argument '" + f.positional()[0] + "'", 2);
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (slots <= 0) slots = cores;
+  if (workers <= 0) workers = slots + 1;
+  if (slots > 64 || workers > 256) return Fail("up", "at most 64 slots and 256 workers on one host", 2);
+  if (log_dir.empty()) log_dir = db + ".logs";
+  std::error_code ec;
+  std::filesystem::create_directories(log_dir, ec);
+  if (ec) return Fail("up", "--log-dir " + log_dir + ": " + ec.message(), 2);
+
+  const std::vector<std::string> dds_args = {"--domain", std::to_string(d.domain_id), "--dds-profile",
+                                             d.participant_profile};
+  auto with_dds = [&](std::vector<std::string> a) {
+    a.insert(a.end(), dds_args.begin(), dds_args.end());
+    if (!d.profiles_file.empty()) {
+      a.push_back("--dds-profiles-file");
+      a.push_back(d.profiles_file);
+    }
+    return a;
+  };
+  std::vector<Child> children;
+  children.push_back({"scheduler", with_dds({"scheduler", "--db", db})});
+  children.push_back({"learner", with_dds({"learner", "--slots", std::to_string(slots), "--id",
+                                            service::HostName() + "/learner"})});
+  for (int i = 0; i < workers; ++i) {
+    const std::string id = service::HostName() + "/worker-" + std::to_string(i);
+    children.push_back({"worker-" + std::to_string(i), with_dds({"worker", "--id", id})});
+  }
+  static std::atomic<bool> stop{false};
+  service::StopOnSignals(&stop);
+  const std::string self = SelfPath();
+  for (Child& c : children) {
+    c.pid = Spawn(self, c, log_dir);
+    c.started = service::MonotonicSeconds();
+  }
+  std::fprintf(stderr, "btrl up: scheduler, learner (%d slots) and %d workers on DDS domain %d; results in %s, logs in %s\n",
+               slots, workers, d.domain_id, db.c_str(), log_dir.c_str());
+  int exit_code = 0;
+  while (!stop.load()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    int status = 0;
+    pid_t pid;
+    while ((pid = waitpid(-1, &status, WNOHANG)) > 0) {
+      for (Child& c : children) {
+        if (c.pid != pid) continue;
+        c.pid = -1;
+        if (stop.load()) break;
+        const double now = service::MonotonicSeconds();
+        if (now - c.started > 60) c.restarts = 0;
+        if (++c.restarts > 10) {
+          std::fprintf(stderr, "btrl up: %s keeps dying (10 restarts within a minute); see %s/%s.log\n",
+                       c.name.c_str(), log_dir.c_str(), c.name.c_str());
+          stop.store(true);
+          exit_code = 1;
+          break;
+        }
+        std::fprintf(stderr, "btrl up: %s (pid %d) %s %d; restarting\n", c.name.c_str(), pid,
+                     WIFSIGNALED(status) ? "was killed by signal" : "exited with",
+                     WIFSIGNALED(status) ? WTERMSIG(status) : WEXITSTATUS(status));
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+        c.pid = Spawn(self, c, log_dir);
+        c.started = now;
+      }
+    }
+  }
+  // Workers first, then the learner, then the scheduler (it writes the last status).
+  for (auto it = children.rbegin(); it != children.rend(); ++it) {
+    if (it->pid > 0) kill(it->pid, SIGTERM);
+  }
+  const double deadline = service::MonotonicSeconds() + 10;
+  for (Child& c : children) {
+    while (c.pid > 0) {
+      int status = 0;
+      const pid_t r = waitpid(c.pid, &status, WNOHANG);
+      if (r == c.pid || r < 0) {
+        c.pid = -1;
+        break;
+      }
+      if (service::MonotonicSeconds() > deadline) {
+        kill(c.pid, SIGKILL);
+        waitpid(c.pid, &status, 0);
+        c.pid = -1;
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
+  std::fprintf(stderr, "btrl up: stopped\n");
+  return exit_code;
+}
+
+}  // namespace btrl::cli

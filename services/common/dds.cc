@@ -1,0 +1,133 @@
+#include "services/common/dds.h"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+
+#include <cstdlib>
+#include <mutex>
+
+#include "services/common/dds_profiles.h"
+
+namespace btrl::dds {
+namespace {
+
+using eprosima::fastdds::dds::DomainParticipantFactory;
+using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
+
+// Profiles are process-wide in Fast DDS: load them once.
+Status LoadProfiles(const std::string& file) {
+  static std::mutex mu;
+  static std::string loaded;
+  std::lock_guard<std::mutex> lock(mu);
+  std::string path = file;
+  if (path.empty()) {
+    const char* env = std::getenv("BTRL_DDS_PROFILES");
+    if (env != nullptr) path = env;
+  }
+  const std::string key = path.empty() ? "<built-in>" : path;
+  if (loaded == key) return Status::Ok();
+  if (!loaded.empty()) {
+    return FailedPreconditionError("DDS profiles " + loaded + " are loaded; cannot switch to " + key);
+  }
+  auto* f = DomainParticipantFactory::get_instance();
+  ReturnCode_t rc = path.empty()
+                        ? f->load_XML_profiles_string(kBuiltinProfiles, std::strlen(kBuiltinProfiles))
+                        : f->load_XML_profiles_file(path);
+  if (rc != ReturnCode_t::RETCODE_OK) {
+    return InvalidArgumentError("cannot load the DDS QoS profiles from " + key +
+                                " (Fast DDS logs the XML error above)");
+  }
+  loaded = key;
+  return Status::Ok();
+}
+
+}  // namespace
+
+int DomainFromEnvironment() {
+  const char* env = std::getenv("BTRL_DDS_DOMAIN");
+  if (env == nullptr || *env == '\0') return kDefaultDomain;
+  char* end = nullptr;
+  const long v = std::strtol(env, &end, 10);
+  if (*end != '\0' || v < 0 || v > 232) return kDefaultDomain;
+  return static_cast<int>(v);
+}
+
+StatusOr<std::unique_ptr<Participant>> Participant::Create(const DdsOptions& options) {
+  if (options.domain_id < 0 || options.domain_id > 232) {
+    return InvalidArgumentError("DDS domain id must be in 0..232, got " + std::to_string(options.domain_id));
+  }
+  BTRL_RETURN_IF_ERROR(LoadProfiles(options.profiles_file));
+  std::unique_ptr<Participant> p(new Participant(options));
+  auto* f = DomainParticipantFactory::get_instance();
+  eprosima::fastdds::dds::DomainParticipantQos qos;
+  if (f->get_participant_qos_from_profile(options.participant_profile, qos) != ReturnCode_t::RETCODE_OK) {
+    return InvalidArgumentError("no DDS participant profile named '" + options.participant_profile +
+                                "' (deploy/dds/btrl_profiles.xml has btrl_local and btrl_net)");
+  }
+  qos.name(options.name);
+  p->participant_ = f->create_participant(options.domain_id, qos);
+  if (p->participant_ == nullptr) {
+    return UnavailableError("Fast DDS could not create a participant on domain " +
+                            std::to_string(options.domain_id) + " with profile " + options.participant_profile);
+  }
+  p->publisher_ = p->participant_->create_publisher(eprosima::fastdds::dds::PUBLISHER_QOS_DEFAULT);
+  p->subscriber_ = p->participant_->create_subscriber(eprosima::fastdds::dds::SUBSCRIBER_QOS_DEFAULT);
+  if (p->publisher_ == nullptr || p->subscriber_ == nullptr) {
+    return UnavailableError("Fast DDS could not create a publisher/subscriber");
+  }
+  return p;
+}
+
+Participant::~Participant() {
+  if (participant_ == nullptr) return;
+  // Readers first, so no listener runs while the rest goes away.
+  for (auto it = readers_.rbegin(); it != readers_.rend(); ++it) {
+    (*it)->set_listener(nullptr);
+    subscriber_->delete_datareader(*it);
+  }
+  for (auto it = writers_.rbegin(); it != writers_.rend(); ++it) publisher_->delete_datawriter(*it);
+  if (subscriber_ != nullptr) participant_->delete_subscriber(subscriber_);
+  if (publisher_ != nullptr) participant_->delete_publisher(publisher_);
+  for (auto it = topics_.rbegin(); it != topics_.rend(); ++it) participant_->delete_topic(*it);
+  DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+StatusOr<eprosima::fastdds::dds::Topic*> Participant::FindOrCreateTopic(
+    const std::string& name, eprosima::fastdds::dds::TopicDataType* type) {
+  eprosima::fastdds::dds::TypeSupport support(type);
+  for (auto* t : topics_) {
+    if (t->get_name() == name) return t;
+  }
+  if (participant_->find_type(support.get_type_name()) == nullptr) {
+    if (support.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+      return InternalError("cannot register DDS type " + support.get_type_name());
+    }
+  }
+  auto* t = participant_->create_topic(name, support.get_type_name(), eprosima::fastdds::dds::TOPIC_QOS_DEFAULT);
+  if (t == nullptr) return InternalError("cannot create DDS topic " + name);
+  topics_.push_back(t);
+  return t;
+}
+
+StatusOr<eprosima::fastdds::dds::DataWriter*> Participant::CreateWriter(eprosima::fastdds::dds::Topic* topic,
+                                                                         const std::string& profile) {
+  auto* w = publisher_->create_datawriter_with_profile(topic, profile);
+  if (w == nullptr) {
+    return InvalidArgumentError("cannot create a DDS writer on " + topic->get_name() + " with profile '" +
+                                profile + "'");
+  }
+  writers_.push_back(w);
+  return w;
+}
+
+Status Participant::CreateReader(eprosima::fastdds::dds::Topic* topic, const std::string& profile,
+                                 eprosima::fastdds::dds::DataReaderListener* listener) {
+  auto* r = subscriber_->create_datareader_with_profile(topic, profile, listener);
+  if (r == nullptr) {
+    return InvalidArgumentError("cannot create a DDS reader on " + topic->get_name() + " with profile '" +
+                                profile + "'");
+  }
+  readers_.push_back(r);
+  return Status::Ok();
+}
+
+}  // namespace btrl::dds

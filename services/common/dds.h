@@ -1,0 +1,144 @@
+// A thin adapter over Fast DDS 2.9: one DomainParticipant per process, created from btrl's XML QoS
+// profiles (deploy/dds/btrl_profiles.xml, compiled in; $BTRL_DDS_PROFILES overrides the file),
+// typed writers and readers created by topic name and profile name, and a reader callback that
+// hands each valid sample to the caller. No btrl logic here: services convert the generated types
+// (idl/dds/btrl.idl) to core structs and back.
+//
+// Errors from Fast DDS (return codes, null entities) become Status values naming the topic and
+// profile; nothing throws across this header.
+//
+// Thread safety: Participant methods are called from one thread at set-up; Writer::Write may be
+// called from any thread (Fast DDS serialises); reader callbacks run on Fast DDS's listener thread
+// and must return quickly (push to a queue). Destroying a Participant deletes its entities in
+// reverse order of creation, after which no callback runs.
+#pragma once
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "core/common/status.h"
+
+namespace btrl::dds {
+
+// The domain of `btrl up` and the CLI unless --domain or $BTRL_DDS_DOMAIN says otherwise.
+inline constexpr int kDefaultDomain = 73;
+
+struct DdsOptions {
+  int domain_id = kDefaultDomain;
+  std::string participant_profile = "btrl_local";  // btrl_local (one host) | btrl_net
+  std::string profiles_file;  // empty: $BTRL_DDS_PROFILES, else the compiled-in profiles
+  std::string name = "btrl";  // the participant's name, as other tools show it
+};
+
+// The domain id from $BTRL_DDS_DOMAIN, or kDefaultDomain.
+int DomainFromEnvironment();
+
+template <typename T>
+class Writer {
+ public:
+  Writer() = default;
+  explicit Writer(eprosima::fastdds::dds::DataWriter* w) : w_(w) {}
+  // False if Fast DDS refused the sample (e.g. its history is full past max_blocking_time).
+  bool Write(const T& sample) const {
+    return w_ != nullptr && w_->write(const_cast<T*>(&sample));
+  }
+  // Subscribers currently matched (discovery done).
+  int matched() const;
+  eprosima::fastdds::dds::DataWriter* raw() const { return w_; }
+
+ private:
+  eprosima::fastdds::dds::DataWriter* w_ = nullptr;
+};
+
+class Participant {
+ public:
+  static StatusOr<std::unique_ptr<Participant>> Create(const DdsOptions& options);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  const DdsOptions& options() const { return options_; }
+  eprosima::fastdds::dds::DomainParticipant* raw() const { return participant_; }
+
+  // A writer of PubSubType's data type on `topic` with the data_writer profile `profile`.
+  template <typename PubSubType>
+  StatusOr<Writer<typename PubSubType::type>> MakeWriter(const std::string& topic,
+                                                         const std::string& profile) {
+    BTRL_ASSIGN_OR_RETURN(auto* t, FindOrCreateTopic(topic, new PubSubType()));
+    BTRL_ASSIGN_OR_RETURN(auto* w, CreateWriter(t, profile));
+    return Writer<typename PubSubType::type>(w);
+  }
+
+  // A reader of `topic` with the data_reader profile `profile`; `on_sample` is called on the
+  // listener thread for every valid sample, in arrival order per writer.
+  template <typename PubSubType>
+  Status MakeReader(const std::string& topic, const std::string& profile,
+                    std::function<void(const typename PubSubType::type&,
+                                       const eprosima::fastdds::dds::SampleInfo&)> on_sample) {
+    BTRL_ASSIGN_OR_RETURN(auto* t, FindOrCreateTopic(topic, new PubSubType()));
+    auto listener = std::make_unique<TypedListener<typename PubSubType::type>>(std::move(on_sample));
+    BTRL_RETURN_IF_ERROR(CreateReader(t, profile, listener.get()));
+    listeners_.push_back(std::move(listener));
+    return Status::Ok();
+  }
+
+ private:
+  template <typename T>
+  class TypedListener final : public eprosima::fastdds::dds::DataReaderListener {
+   public:
+    using Callback = std::function<void(const T&, const eprosima::fastdds::dds::SampleInfo&)>;
+    explicit TypedListener(Callback cb) : cb_(std::move(cb)) {}
+    void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
+      eprosima::fastdds::dds::SampleInfo info;
+      while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
+        if (info.valid_data) cb_(sample_, info);
+      }
+    }
+
+   private:
+    Callback cb_;
+    T sample_;
+  };
+
+  explicit Participant(const DdsOptions& o) : options_(o) {}
+  StatusOr<eprosima::fastdds::dds::Topic*> FindOrCreateTopic(const std::string& name,
+                                                              eprosima::fastdds::dds::TopicDataType* type);
+  StatusOr<eprosima::fastdds::dds::DataWriter*> CreateWriter(eprosima::fastdds::dds::Topic* topic,
+                                                              const std::string& profile);
+  Status CreateReader(eprosima::fastdds::dds::Topic* topic, const std::string& profile,
+                      eprosima::fastdds::dds::DataReaderListener* listener);
+
+  using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
+  DdsOptions options_;
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::vector<eprosima::fastdds::dds::Topic*> topics_;
+  std::vector<eprosima::fastdds::dds::DataWriter*> writers_;
+  std::vector<eprosima::fastdds::dds::DataReader*> readers_;
+  std::vector<std::unique_ptr<eprosima::fastdds::dds::DataReaderListener>> listeners_;
+};
+
+template <typename T>
+int Writer<T>::matched() const {
+  if (w_ == nullptr) return 0;
+  eprosima::fastdds::dds::PublicationMatchedStatus s;
+  w_->get_publication_matched_status(s);
+  return s.current_count;
+}
+
+}  // namespace btrl::dds

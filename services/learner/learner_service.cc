@@ -1,0 +1,615 @@
+#include "services/learner/learner_service.h"
+
+#include <unistd.h>
+
+#include <condition_variable>
+#include <cstring>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "core/common/logging.h"
+#include "core/rl/math_setup.h"
+#include "idl/dds/btrlPubSubTypes.h"
+#include "services/common/process.h"
+#include "services/common/topics.h"
+#include "services/learner/run_server.h"
+#include "services/train/run_options.h"
+
+namespace btrl::learner {
+namespace {
+
+namespace msg = btrl::msg;
+namespace topics = btrl::dds::topics;
+
+EpisodeMode ModeFrom(msg::EpisodeMode m) {
+  switch (m) {
+    case msg::MODE_EVAL_CURVE: return EpisodeMode::kEvalCurve;
+    case msg::MODE_EVAL_VALIDATION: return EpisodeMode::kEvalValidation;
+    default: return EpisodeMode::kTrain;
+  }
+}
+
+rollout::Transition TransitionFrom(const msg::Transition& t) {
+  rollout::Transition out;
+  out.index = t.index();
+  out.obs = t.obs();
+  out.action = t.action();
+  out.reward = t.reward();
+  out.next_obs = t.next_obs();
+  out.terminal = t.terminal();
+  return out;
+}
+
+// Everything needed to (re)start a run on a slot.
+struct Placement {
+  int64_t run_id = 0;
+  uint64_t epoch = 0;
+  train::TrainOptions options;
+  int checkpoint_every = 100;
+  int64_t resume_episode = 0;
+  std::string state;  // serialised LearnerState (resume only)
+  std::string rows;   // replay rows for it
+};
+
+struct Work {
+  enum Kind { kRequest, kPlace, kDrop } kind = kRequest;
+  msg::ActRequest request;
+  std::shared_ptr<Placement> place;
+  int64_t run_id = 0;
+};
+
+struct Assembly {
+  uint32_t num_chunks = 0;
+  std::vector<std::string> parts;
+  uint32_t received = 0;
+  uint64_t state_bytes = 0;
+  int64_t episodes_done = 0;
+};
+
+}  // namespace
+
+class LearnerService::Impl {
+ public:
+  explicit Impl(const LearnerOptions& o) : options_(o) {}
+  ~Impl() { Shutdown(); }
+
+  Status Init();
+  Status Run(const std::atomic<bool>* stop);
+  void Stop() { stop_.store(true); }
+
+ private:
+  struct RunEntry {
+    uint64_t epoch = 0;
+    std::unique_ptr<RunServer> server;
+    std::deque<msg::ActRequest> held;
+  };
+  struct Slot {
+    std::thread thread;
+    std::mutex mu;
+    std::condition_variable cv;
+    std::deque<Work> queue;
+    std::map<int64_t, RunEntry> runs;  // slot thread only
+    // Published view, guarded by view_mu.
+    std::mutex view_mu;
+    std::vector<msg::HostedRun> view;
+    RejectCounters counters;
+    int64_t gradient_steps = 0;
+  };
+
+  void Shutdown();
+  void Push(int slot, Work w);
+  void SlotLoop(int index);
+  void HandleRequest(Slot& slot, const msg::ActRequest& req);
+  void HandlePlace(Slot& slot, Placement& p);
+  void AfterHandled(Slot& slot, int64_t run_id, RunEntry& e);
+  void PublishCheckpoint(int64_t run_id, uint64_t epoch, const CheckpointOut& c);
+  void PublishWeights(int64_t run_id, const rl::PolicySnapshot& s);
+  void RejectReply(const msg::ActRequest& req, const std::string& why);
+  void UpdateView(Slot& slot);
+  void OnRequest(const msg::ActRequest& r);
+  void OnPlacement(const msg::RunPlacement& p);
+  void OnChunk(const msg::CheckpointChunk& c);
+  void TryPlace(int64_t run_id);
+  void PublishStatus(double now);
+  void Warn(const std::string& what);
+
+  LearnerOptions options_;
+  uint64_t incarnation_ = service::NewIncarnation();
+  std::atomic<bool> stop_{false};
+  std::unique_ptr<dds::Participant> dds_;
+  dds::Writer<msg::ActReply> reply_w_;
+  dds::Writer<msg::LearnerStatus> status_w_;
+  dds::Writer<msg::CheckpointChunk> chunk_w_;
+  dds::Writer<msg::PolicyWeights> weights_w_;
+  std::vector<std::unique_ptr<Slot>> slots_;
+
+  std::mutex route_mu_;  // guards the maps below
+  std::map<int64_t, int> route_;  // run -> slot
+  std::map<int64_t, uint64_t> epochs_;  // run -> placed epoch
+  uint64_t scheduler_incarnation_ = 0;
+  std::map<int64_t, std::shared_ptr<Placement>> waiting_;  // placements waiting for their checkpoint
+  std::map<std::pair<int64_t, uint64_t>, Assembly> assembling_;
+
+  std::atomic<uint64_t> rejected_unknown_{0}, rejected_malformed_{0}, rejected_stale_{0};
+  std::mutex log_mu_;
+  double last_warn_ = 0;
+  int warn_suppressed_ = 0;
+  int64_t last_steps_ = 0;
+  double last_status_ = 0;
+};
+
+LearnerService::LearnerService(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+LearnerService::~LearnerService() = default;
+Status LearnerService::Run(const std::atomic<bool>* stop) { return impl_->Run(stop); }
+void LearnerService::Stop() { impl_->Stop(); }
+
+StatusOr<std::unique_ptr<LearnerService>> LearnerService::Create(const LearnerOptions& options) {
+  LearnerOptions o = options;
+  if (o.slots <= 0) o.slots = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (o.slots > 64) return InvalidArgumentError("--slots must be in 1..64, got " + std::to_string(o.slots));
+  if (o.learner_id.empty()) o.learner_id = service::HostName() + "/learner-" + std::to_string(getpid());
+  if (o.learner_id.size() > 64) return InvalidArgumentError("learner id longer than 64 characters");
+  auto impl = std::make_unique<Impl>(o);
+  BTRL_RETURN_IF_ERROR(impl->Init());
+  return std::unique_ptr<LearnerService>(new LearnerService(std::move(impl)));
+}
+
+void LearnerService::Impl::Warn(const std::string& what) {
+  std::lock_guard<std::mutex> lock(log_mu_);
+  const double now = service::MonotonicSeconds();
+  if (now - last_warn_ < 1.0) {
+    ++warn_suppressed_;
+    return;
+  }
+  BTRL_LOG(WARNING) << "learner " << options_.learner_id << ": " << what
+                    << (warn_suppressed_ > 0 ? " (" + std::to_string(warn_suppressed_) + " more suppressed)" : "");
+  warn_suppressed_ = 0;
+  last_warn_ = now;
+}
+
+Status LearnerService::Impl::Init() {
+  dds::DdsOptions d = options_.dds;
+  d.name = "btrl learner " + options_.learner_id;
+  BTRL_ASSIGN_OR_RETURN(dds_, dds::Participant::Create(d));
+  BTRL_ASSIGN_OR_RETURN(reply_w_, dds_->MakeWriter<msg::ActReplyPubSubType>(topics::kActReply, "stream"));
+  BTRL_ASSIGN_OR_RETURN(status_w_, dds_->MakeWriter<msg::LearnerStatusPubSubType>(topics::kLearnerStatus, "status"));
+  BTRL_ASSIGN_OR_RETURN(chunk_w_, dds_->MakeWriter<msg::CheckpointChunkPubSubType>(topics::kCheckpointUp, "bulk"));
+  BTRL_ASSIGN_OR_RETURN(weights_w_, dds_->MakeWriter<msg::PolicyWeightsPubSubType>(topics::kWeights, "weights"));
+  for (int i = 0; i < options_.slots; ++i) slots_.push_back(std::make_unique<Slot>());
+  for (int i = 0; i < options_.slots; ++i) {
+    slots_[i]->thread = std::thread([this, i] { SlotLoop(i); });
+  }
+  BTRL_RETURN_IF_ERROR(dds_->MakeReader<msg::ActRequestPubSubType>(
+      topics::kActRequest, "stream", [this](const msg::ActRequest& r, const auto&) { OnRequest(r); }));
+  BTRL_RETURN_IF_ERROR(dds_->MakeReader<msg::RunPlacementPubSubType>(
+      topics::kPlacement, "control", [this](const msg::RunPlacement& p, const auto&) { OnPlacement(p); }));
+  BTRL_RETURN_IF_ERROR(dds_->MakeReader<msg::CheckpointChunkPubSubType>(
+      topics::kCheckpointDown, "bulk", [this](const msg::CheckpointChunk& c, const auto&) { OnChunk(c); }));
+  return Status::Ok();
+}
+
+void LearnerService::Impl::Shutdown() {
+  stop_.store(true);
+  for (auto& s : slots_) s->cv.notify_all();
+  for (auto& s : slots_) {
+    if (s->thread.joinable()) s->thread.join();
+  }
+  dds_.reset();  // readers first (see dds.h), so no callback touches the slots below
+  slots_.clear();
+}
+
+void LearnerService::Impl::Push(int slot, Work w) {
+  Slot& s = *slots_[slot];
+  {
+    std::lock_guard<std::mutex> lock(s.mu);
+    s.queue.push_back(std::move(w));
+  }
+  s.cv.notify_one();
+}
+
+void LearnerService::Impl::RejectReply(const msg::ActRequest& req, const std::string& why) {
+  msg::ActReply r;
+  r.protocol(msg::kProtocolVersion);
+  r.learner_id(options_.learner_id);
+  r.lease_id(req.lease_id());
+  r.run_id(req.run_id());
+  r.step(req.step());
+  r.code(msg::REPLY_REJECTED);
+  r.message(why.substr(0, 255));
+  reply_w_.Write(r);
+  Warn("rejected a request for run " + std::to_string(req.run_id()) + " from " + req.worker_id().to_string() + ": " + why);
+}
+
+void LearnerService::Impl::OnRequest(const msg::ActRequest& r) {
+  if (r.protocol() != msg::kProtocolVersion) {
+    ++rejected_malformed_;
+    RejectReply(r, "protocol version " + std::to_string(r.protocol()) + ", this learner speaks " +
+                       std::to_string(msg::kProtocolVersion));
+    return;
+  }
+  int slot = -1;
+  uint64_t epoch = 0;
+  {
+    std::lock_guard<std::mutex> lock(route_mu_);
+    auto it = route_.find(r.run_id());
+    if (it != route_.end()) {
+      slot = it->second;
+      epoch = epochs_[r.run_id()];
+    }
+  }
+  if (slot < 0) {
+    ++rejected_unknown_;
+    RejectReply(r, "run " + std::to_string(r.run_id()) + " is not hosted by this learner");
+    return;
+  }
+  if (r.run_epoch() != epoch) {
+    ++rejected_stale_;
+    RejectReply(r, "run " + std::to_string(r.run_id()) + " placement " + std::to_string(r.run_epoch()) +
+                       " is stale (serving placement " + std::to_string(epoch) + ")");
+    return;
+  }
+  Work w;
+  w.kind = Work::kRequest;
+  w.request = r;
+  Push(slot, std::move(w));
+}
+
+void LearnerService::Impl::OnPlacement(const msg::RunPlacement& p) {
+  if (p.protocol() != msg::kProtocolVersion || p.learner_id().to_string() != options_.learner_id) return;
+  std::vector<std::pair<int, int64_t>> drops;
+  {
+    std::lock_guard<std::mutex> lock(route_mu_);
+    if (p.scheduler_incarnation() != scheduler_incarnation_) {
+      // A new scheduler: whatever the old one placed here is no longer wanted.
+      for (const auto& [run, slot] : route_) drops.push_back({slot, run});
+      route_.clear();
+      epochs_.clear();
+      waiting_.clear();
+      assembling_.clear();
+      scheduler_incarnation_ = p.scheduler_incarnation();
+    }
+  }
+  for (auto [slot, run] : drops) {
+    Work w;
+    w.kind = Work::kDrop;
+    w.run_id = run;
+    Push(slot, std::move(w));
+  }
+  if (p.drop()) {
+    std::lock_guard<std::mutex> lock(route_mu_);
+    auto it = route_.find(p.run_id());
+    if (it != route_.end()) {
+      Work w;
+      w.kind = Work::kDrop;
+      w.run_id = p.run_id();
+      Push(it->second, std::move(w));
+      route_.erase(it);
+      epochs_.erase(p.run_id());
+    }
+    waiting_.erase(p.run_id());
+    return;
+  }
+  config::SweepConfig cell;
+  if (!cell.ParseFromArray(p.run_options().data(), static_cast<int>(p.run_options().size()))) {
+    Warn("placement of run " + std::to_string(p.run_id()) + ": run options do not parse");
+    return;
+  }
+  auto options = train::TrainOptionsFromCell(cell);
+  if (!options.ok()) {
+    Warn("placement of run " + std::to_string(p.run_id()) + ": " + options.status().message());
+    return;
+  }
+  auto place = std::make_shared<Placement>();
+  place->run_id = p.run_id();
+  place->epoch = p.run_epoch();
+  place->options = *options;
+  place->checkpoint_every = p.checkpoint_every();
+  place->resume_episode = p.resume_episode();
+  {
+    std::lock_guard<std::mutex> lock(route_mu_);
+    waiting_[p.run_id()] = place;
+  }
+  TryPlace(p.run_id());
+}
+
+void LearnerService::Impl::OnChunk(const msg::CheckpointChunk& c) {
+  if (c.protocol() != msg::kProtocolVersion || c.learner_id().to_string() != options_.learner_id) return;
+  if (c.num_chunks() == 0 || c.num_chunks() > 100000 || c.chunk() >= c.num_chunks()) {
+    ++rejected_malformed_;
+    Warn("malformed checkpoint chunk for run " + std::to_string(c.run_id()));
+    return;
+  }
+  {
+    std::lock_guard<std::mutex> lock(route_mu_);
+    Assembly& a = assembling_[{c.run_id(), c.run_epoch()}];
+    if (a.num_chunks == 0) {
+      a.num_chunks = c.num_chunks();
+      a.parts.resize(c.num_chunks());
+      a.state_bytes = c.state_bytes();
+      a.episodes_done = c.episodes_done();
+    }
+    if (a.parts[c.chunk()].empty() && !c.data().empty()) {
+      a.parts[c.chunk()].assign(reinterpret_cast<const char*>(c.data().data()), c.data().size());
+      ++a.received;
+    }
+  }
+  TryPlace(c.run_id());
+}
+
+// Starts a run once its placement (and, when resuming, its whole checkpoint) is here.
+void LearnerService::Impl::TryPlace(int64_t run_id) {
+  std::shared_ptr<Placement> place;
+  int slot = 0;
+  {
+    std::lock_guard<std::mutex> lock(route_mu_);
+    auto it = waiting_.find(run_id);
+    if (it == waiting_.end()) return;
+    place = it->second;
+    if (place->resume_episode > 0) {
+      auto a = assembling_.find({run_id, place->epoch});
+      if (a == assembling_.end() || a->second.received < a->second.num_chunks) return;
+      std::string all;
+      for (const std::string& part : a->second.parts) all += part;
+      if (a->second.state_bytes > all.size() || a->second.episodes_done != place->resume_episode) {
+        Warn("run " + std::to_string(run_id) + ": checkpoint does not match its placement");
+        assembling_.erase(a);
+        waiting_.erase(it);
+        return;
+      }
+      place->state = all.substr(0, a->second.state_bytes);
+      place->rows = all.substr(a->second.state_bytes);
+      assembling_.erase(a);
+    }
+    waiting_.erase(it);
+    // The least loaded slot (or the run's current one when re-placed).
+    auto r = route_.find(run_id);
+    if (r != route_.end()) {
+      slot = r->second;
+    } else {
+      std::vector<int> load(slots_.size(), 0);
+      for (const auto& [run, s] : route_) ++load[s];
+      for (size_t s = 1; s < load.size(); ++s) {
+        if (load[s] < load[slot]) slot = static_cast<int>(s);
+      }
+    }
+    route_[run_id] = slot;
+    epochs_[run_id] = place->epoch;
+  }
+  Work w;
+  w.kind = Work::kPlace;
+  w.place = place;
+  w.run_id = run_id;
+  Push(slot, std::move(w));
+}
+
+void LearnerService::Impl::SlotLoop(int index) {
+  rl::ConfigureLearnerMath();
+  Slot& slot = *slots_[index];
+  while (!stop_.load()) {
+    Work w;
+    {
+      std::unique_lock<std::mutex> lock(slot.mu);
+      slot.cv.wait_for(lock, std::chrono::milliseconds(100), [&] { return stop_.load() || !slot.queue.empty(); });
+      if (slot.queue.empty()) continue;
+      w = std::move(slot.queue.front());
+      slot.queue.pop_front();
+    }
+    switch (w.kind) {
+      case Work::kRequest: HandleRequest(slot, w.request); break;
+      case Work::kPlace: HandlePlace(slot, *w.place); break;
+      case Work::kDrop: slot.runs.erase(w.run_id); break;
+    }
+    UpdateView(slot);
+  }
+}
+
+void LearnerService::Impl::HandlePlace(Slot& slot, Placement& p) {
+  auto server = RunServer::Create(p.options, p.checkpoint_every);
+  if (!server.ok()) {
+    Warn("cannot start run " + std::to_string(p.run_id) + ": " + server.status().message());
+    return;
+  }
+  if (p.resume_episode > 0) {
+    checkpoint::LearnerState state;
+    if (!state.ParseFromString(p.state)) {
+      Warn("run " + std::to_string(p.run_id) + ": the checkpoint's learner state does not parse");
+      return;
+    }
+    if (Status s = (*server)->Restore(state, p.rows, p.resume_episode); !s.ok()) {
+      Warn("run " + std::to_string(p.run_id) + ": cannot restore: " + s.message());
+      return;
+    }
+  }
+  RunEntry& e = slot.runs[p.run_id];
+  e.epoch = p.epoch;
+  e.server = std::move(*server);
+  e.held.clear();
+  BTRL_LOG(INFO) << "learner " << options_.learner_id << ": run " << p.run_id << " placement " << p.epoch
+                 << (p.resume_episode > 0 ? " resumed at episode " + std::to_string(p.resume_episode) : " started");
+}
+
+void LearnerService::Impl::HandleRequest(Slot& slot, const msg::ActRequest& req) {
+  auto it = slot.runs.find(req.run_id());
+  if (it == slot.runs.end() || it->second.epoch != req.run_epoch()) {
+    // Placed but not restored yet: ask the worker to retry.
+    msg::ActReply r;
+    r.protocol(msg::kProtocolVersion);
+    r.learner_id(options_.learner_id);
+    r.lease_id(req.lease_id());
+    r.run_id(req.run_id());
+    r.step(req.step());
+    r.code(msg::REPLY_RETRY);
+    r.message("run " + std::to_string(req.run_id()) + " is being restored");
+    reply_w_.Write(r);
+    return;
+  }
+  RunEntry& e = it->second;
+  const int64_t before = e.server->episodes_done();
+  ActionRequest a;
+  a.lease_id = req.lease_id();
+  a.mode = ModeFrom(req.mode());
+  a.episode = req.episode();
+  a.eval_version = req.eval_version();
+  a.step = req.step();
+  a.obs = req.obs();
+  if (!req.transitions().empty()) a.transition = TransitionFrom(req.transitions()[0]);
+  a.end = req.end();
+  auto reply = e.server->Handle(a);
+  if (!reply.has_value()) {
+    e.held.push_back(req);
+    return;
+  }
+  msg::ActReply r;
+  r.protocol(msg::kProtocolVersion);
+  r.learner_id(options_.learner_id);
+  r.lease_id(req.lease_id());
+  r.run_id(req.run_id());
+  r.step(req.step());
+  r.code(reply->code == ReplyCode::kOk ? msg::REPLY_OK
+                                       : reply->code == ReplyCode::kRetry ? msg::REPLY_RETRY : msg::REPLY_REJECTED);
+  r.message(reply->message.substr(0, 255));
+  r.action(reply->action);
+  r.env_steps(reply->env_steps);
+  r.gradient_steps(reply->gradient_steps);
+  reply_w_.Write(r);
+  if (reply->code == ReplyCode::kRejected) {
+    Warn("rejected " + req.worker_id().to_string() + "'s request (run " + std::to_string(req.run_id()) + ", episode " +
+         std::to_string(req.episode()) + ", step " + std::to_string(req.step()) + "): " + reply->message);
+  }
+  AfterHandled(slot, req.run_id(), e);
+  if (e.server->episodes_done() != before && !e.held.empty()) {
+    std::deque<msg::ActRequest> held;
+    held.swap(e.held);
+    for (const msg::ActRequest& h : held) HandleRequest(slot, h);
+  }
+}
+
+void LearnerService::Impl::AfterHandled(Slot& slot, int64_t run_id, RunEntry& e) {
+  if (auto c = e.server->TakeCheckpoint()) PublishCheckpoint(run_id, e.epoch, *c);
+  if (auto w = e.server->TakeWeights()) PublishWeights(run_id, *w);
+}
+
+void LearnerService::Impl::PublishCheckpoint(int64_t run_id, uint64_t epoch, const CheckpointOut& c) {
+  const std::string all = c.learner_state + c.replay_rows;
+  const size_t n = std::max<size_t>(1, (all.size() + topics::kChunkBytes - 1) / topics::kChunkBytes);
+  for (size_t k = 0; k < n; ++k) {
+    msg::CheckpointChunk m;
+    m.protocol(msg::kProtocolVersion);
+    m.learner_id(options_.learner_id);
+    m.run_id(run_id);
+    m.run_epoch(epoch);
+    m.episodes_done(c.episodes_done);
+    m.replay_first_row(c.replay_first_row);
+    m.replay_total_rows(c.replay_total_rows);
+    m.state_bytes(c.learner_state.size());
+    m.chunk(static_cast<uint32_t>(k));
+    m.num_chunks(static_cast<uint32_t>(n));
+    const size_t from = k * topics::kChunkBytes;
+    const size_t len = std::min(topics::kChunkBytes, all.size() - std::min(all.size(), from));
+    m.data().assign(all.begin() + from, all.begin() + from + len);
+    if (!chunk_w_.Write(m)) Warn("could not publish checkpoint chunk " + std::to_string(k) + " of run " + std::to_string(run_id));
+  }
+}
+
+void LearnerService::Impl::PublishWeights(int64_t run_id, const rl::PolicySnapshot& s) {
+  msg::PolicyWeights w;
+  w.protocol(msg::kProtocolVersion);
+  w.run_id(run_id);
+  w.version(s.version);
+  w.obs_dim(s.obs_dim);
+  w.action_dim(s.action_dim);
+  std::vector<int32_t> hidden(s.hidden.begin(), s.hidden.end());
+  w.hidden(hidden);
+  w.log_std_min(s.log_std_min);
+  w.log_std_max(s.log_std_max);
+  w.actor(s.actor);
+  w.published_ns(service::WallNanos());
+  weights_w_.Write(w);
+}
+
+void LearnerService::Impl::UpdateView(Slot& slot) {
+  std::vector<msg::HostedRun> view;
+  RejectCounters sum;
+  int64_t steps = 0;
+  for (auto& [run, e] : slot.runs) {
+    msg::HostedRun h;
+    h.run_id(run);
+    h.run_epoch(e.epoch);
+    h.episodes_done(e.server->episodes_done());
+    h.env_steps(e.server->env_steps());
+    h.gradient_steps(e.server->gradient_steps());
+    h.ready(true);
+    view.push_back(h);
+    const RejectCounters& c = e.server->counters();
+    sum.malformed += c.malformed;
+    sum.stale += c.stale;
+    sum.future += c.future;
+    sum.duplicates += c.duplicates;
+    sum.inserted += c.inserted;
+    steps += e.server->gradient_steps();
+  }
+  std::lock_guard<std::mutex> lock(slot.view_mu);
+  slot.view = std::move(view);
+  // Counters of dropped runs stay counted.
+  slot.counters.malformed = std::max(slot.counters.malformed, sum.malformed);
+  slot.counters.stale = std::max(slot.counters.stale, sum.stale);
+  slot.counters.future = std::max(slot.counters.future, sum.future);
+  slot.counters.duplicates = std::max(slot.counters.duplicates, sum.duplicates);
+  slot.counters.inserted = std::max(slot.counters.inserted, sum.inserted);
+  slot.gradient_steps = steps;
+}
+
+void LearnerService::Impl::PublishStatus(double now) {
+  msg::LearnerStatus s;
+  s.protocol(msg::kProtocolVersion);
+  s.learner_id(options_.learner_id);
+  s.incarnation(incarnation_);
+  {
+    std::lock_guard<std::mutex> lock(route_mu_);
+    s.scheduler_incarnation(scheduler_incarnation_);
+  }
+  s.host(service::HostName());
+  s.pid(static_cast<uint32_t>(getpid()));
+  s.slots(static_cast<int32_t>(slots_.size()));
+  RejectCounters c;
+  int64_t steps = 0;
+  for (auto& slot : slots_) {
+    std::lock_guard<std::mutex> lock(slot->view_mu);
+    for (const auto& h : slot->view) s.runs().push_back(h);
+    c.malformed += slot->counters.malformed;
+    c.stale += slot->counters.stale;
+    c.future += slot->counters.future;
+    c.duplicates += slot->counters.duplicates;
+    c.inserted += slot->counters.inserted;
+    steps += slot->gradient_steps;
+  }
+  const double dt = now - last_status_;
+  s.gradient_steps_per_s(last_status_ > 0 && dt > 0 ? std::max<double>(0, steps - last_steps_) / dt : 0);
+  last_steps_ = steps;
+  last_status_ = now;
+  s.rejected_malformed(c.malformed + rejected_malformed_.load());
+  s.rejected_unknown_run(rejected_unknown_.load());
+  s.rejected_stale(c.stale + rejected_stale_.load());
+  s.rejected_future(c.future);
+  s.duplicates(c.duplicates);
+  s.inserted(c.inserted);
+  status_w_.Write(s);
+}
+
+Status LearnerService::Impl::Run(const std::atomic<bool>* stop) {
+  BTRL_LOG(INFO) << "learner " << options_.learner_id << ": " << options_.slots << " slots on DDS domain "
+                 << options_.dds.domain_id;
+  while (!stop_.load() && !(stop != nullptr && stop->load())) {
+    PublishStatus(service::MonotonicSeconds());
+    for (int i = 0; i < 5 && !stop_.load() && !(stop != nullptr && stop->load()); ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  }
+  Shutdown();
+  return Status::Ok();
+}
+
+}  // namespace btrl::learner

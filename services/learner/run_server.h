@@ -1,0 +1,137 @@
+// RunServer: one run as the learner service hosts it — central inference over a RunLearner
+// (SEED RL's design): workers send the observation at each decision together with the transition
+// completed just before it; the server inserts the transition (taking its gradient steps), then
+// answers with the action. Requests are processed strictly in episode order, so an action is always
+// chosen with the weights after every earlier transition's update — max_policy_lag 0, exactly the
+// single-process loop (services/train/trainer.h) spread over processes.
+//
+// Transport-free: requests and replies are plain structs; services/learner/learner_service.h
+// converts DDS messages to these and back.
+//
+// Exactly-once under retries: a training episode's served actions are cached until the next one
+// starts, so a worker re-running a lost episode from step 0 gets the same actions back (its
+// observations are checked against the cache) and its transitions, already inserted, are counted
+// as duplicates and stored once. Evaluation requests use a frozen policy per evaluation version
+// (training episodes done when it was frozen), kept for the last kKeptSnapshots versions.
+//
+// Thread safety: none; one slot thread drives a RunServer.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/common/status.h"
+#include "core/rl/sac_policy.h"
+#include "idl/checkpoint.pb.h"
+#include "services/train/run_learner.h"
+#include "services/train/run_setup.h"
+#include "services/train/trainer.h"
+#include "workers/rollout/upper_level.h"
+
+namespace btrl::learner {
+
+enum class EpisodeMode { kTrain, kEvalCurve, kEvalValidation };
+
+struct ActionRequest {
+  uint64_t lease_id = 0;
+  EpisodeMode mode = EpisodeMode::kTrain;
+  int64_t episode = 0;       // kTrain: training episode index
+  int64_t eval_version = 0;  // evaluations: the frozen policy's version
+  int step = 0;              // decision index within the episode
+  std::vector<float> obs;    // empty when `end`
+  std::optional<rollout::Transition> transition;  // completed just before this request
+  bool end = false;          // kTrain: the episode ended; `transition` is its last
+};
+
+enum class ReplyCode { kOk, kRejected, kRetry };
+
+struct ActionReply {
+  ReplyCode code = ReplyCode::kOk;
+  std::string message;        // why, when not kOk
+  std::vector<float> action;  // kOk and not `end`
+  int64_t env_steps = 0;
+  int64_t gradient_steps = 0;
+};
+
+// Counters of rejected input, by reason (also in LearnerStatus).
+struct RejectCounters {
+  uint64_t malformed = 0;  // sizes, non-finite values, a transition that does not match
+  uint64_t stale = 0;      // an episode or version no longer served
+  uint64_t future = 0;     // a version beyond the run's budget
+  uint64_t duplicates = 0; // transitions delivered again (stored once)
+  uint64_t inserted = 0;
+};
+
+// What a finished training episode asks the service to publish.
+struct CheckpointOut {
+  int64_t episodes_done = 0;
+  std::string learner_state;     // serialised checkpoint::LearnerState
+  int64_t replay_first_row = 0;  // replay rows [first, total) since the previous checkpoint
+  int64_t replay_total_rows = 0;
+  std::string replay_rows;
+};
+
+class RunServer {
+ public:
+  static constexpr int kKeptSnapshots = 16;
+
+  // checkpoint_every: training episodes between checkpoints (the last episode always checkpoints).
+  static StatusOr<std::unique_ptr<RunServer>> Create(const train::TrainOptions& options,
+                                                     int checkpoint_every);
+
+  // Restores a checkpoint taken after `episodes_done` training episodes. Only before any request.
+  Status Restore(const checkpoint::LearnerState& state, std::string_view replay_rows,
+                 int64_t episodes_done);
+
+  // Handles one request. nullopt: the request must wait for training to progress (an evaluation of
+  // a version not reached yet, or a training episode whose predecessor is still running); hand it
+  // again after a later request was answered.
+  std::optional<ActionReply> Handle(const ActionRequest& request);
+
+  // Events of the last Handle (each taken once).
+  std::optional<CheckpointOut> TakeCheckpoint();
+  std::optional<rl::PolicySnapshot> TakeWeights();
+
+  const train::TrainOptions& options() const { return options_; }
+  const train::RunSetup& setup() const { return setup_; }
+  int64_t episodes_done() const { return episodes_done_; }
+  int64_t env_steps() const { return learner_->env_steps(); }
+  int64_t gradient_steps() const { return learner_->gradient_steps(); }
+  const RejectCounters& counters() const { return counters_; }
+
+ private:
+  struct EpisodeCache {
+    int64_t episode = -1;
+    Rng rng;
+    std::vector<std::vector<float>> obs, actions;  // per served step
+    bool ended = false;
+    int64_t end_env_steps = 0, end_gradient_steps = 0;
+  };
+
+  RunServer() = default;
+  bool IsEvalVersion(int64_t v) const;
+  void Freeze(int64_t version);
+  ActionReply Reject(uint64_t* counter, std::string message);
+  std::optional<ActionReply> HandleTrain(const ActionRequest& r);
+  std::optional<ActionReply> HandleEval(const ActionRequest& r);
+  Status InsertChecked(const EpisodeCache& ep, const rollout::Transition& t);
+  void AfterEpisode();
+
+  train::TrainOptions options_;
+  int checkpoint_every_ = 100;
+  train::RunSetup setup_;
+  std::unique_ptr<train::RunLearner> learner_;
+  int64_t episodes_done_ = 0;
+  EpisodeCache current_;
+  std::map<int64_t, std::unique_ptr<rl::SacPolicy>> snapshots_;
+  int64_t replay_checkpointed_ = 0;  // replay rows already sent with a checkpoint
+  std::optional<CheckpointOut> checkpoint_;
+  std::optional<rl::PolicySnapshot> weights_;
+  RejectCounters counters_;
+};
+
+}  // namespace btrl::learner

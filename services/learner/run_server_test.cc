@@ -1,0 +1,220 @@
+#include "services/learner/run_server.h"
+
+#include <gtest/gtest.h>
+
+#include "core/rl/math_setup.h"
+#include "services/train/testing/tiny_options.h"
+#include "services/train/trainer.h"
+
+namespace btrl::learner {
+namespace {
+
+// A worker in one process: runs the episode with its own actor and asks the server for every
+// action, delivering transitions the way the DDS worker does (with the next request or the end).
+class LoopbackWorker {
+ public:
+  LoopbackWorker(RunServer* server, const train::TrainOptions& o) : server_(server) {
+    auto setup = train::BuildRunSetup(o);
+    EXPECT_TRUE(setup.ok()) << setup.status();
+    setup_ = std::move(*setup);
+    auto actor = setup_.method->NewActor(*setup_.task, {.one_hot_index = o.one_hot_index});
+    EXPECT_TRUE(actor.ok());
+    actor_ = std::move(*actor);
+  }
+
+  StatusOr<rollout::EpisodeResult> Run(EpisodeMode mode, int64_t episode_or_version, const tasks::Context& c) {
+    struct Sink : rollout::TransitionSink {
+      Status Accept(const rollout::Transition& t) override {
+        pending = t;
+        return Status::Ok();
+      }
+      std::optional<rollout::Transition> pending;
+    } sink;
+    struct Remote : rollout::Policy {
+      Status Act(std::span<const float> obs, std::span<float> action) override {
+        ActionRequest r = base;
+        r.step = step++;
+        r.obs.assign(obs.begin(), obs.end());
+        r.transition = sink->pending;
+        sink->pending.reset();
+        auto reply = server->Handle(r);
+        if (!reply.has_value()) return UnavailableError("held");
+        if (reply->code != ReplyCode::kOk) return FailedPreconditionError(reply->message);
+        std::copy(reply->action.begin(), reply->action.end(), action.begin());
+        return Status::Ok();
+      }
+      RunServer* server;
+      ActionRequest base;
+      Sink* sink;
+      int step = 0;
+    } policy;
+    policy.server = server_;
+    policy.base.mode = mode;
+    policy.base.episode = mode == EpisodeMode::kTrain ? episode_or_version : 0;
+    policy.base.eval_version = mode == EpisodeMode::kTrain ? 0 : episode_or_version;
+    policy.sink = &sink;
+    const bool train = mode == EpisodeMode::kTrain;
+    BTRL_ASSIGN_OR_RETURN(auto r, actor_->Run(c, policy, train ? &sink : nullptr));
+    if (train) {
+      ActionRequest end = policy.base;
+      end.step = policy.step;
+      end.end = true;
+      end.transition = sink.pending;
+      auto reply = server_->Handle(end);
+      if (!reply.has_value() || reply->code != ReplyCode::kOk) return InternalError("end refused");
+    }
+    return r;
+  }
+
+  const train::RunSetup& setup() const { return setup_; }
+
+ private:
+  RunServer* server_;
+  train::RunSetup setup_;
+  std::unique_ptr<rollout::EpisodeActor> actor_;
+};
+
+// The service's run loop in one process: the curve point before episode 0 and after every
+// eval_every-th, training episodes in order, the validation evaluation at the end.
+struct ServedRun {
+  std::vector<double> curve;
+  std::vector<double> validation;
+  int64_t env_steps = 0;
+};
+
+ServedRun Serve(const train::TrainOptions& o) {
+  ServedRun out;
+  auto server = RunServer::Create(o, /*checkpoint_every=*/10);
+  EXPECT_TRUE(server.ok()) << server.status();
+  LoopbackWorker w(server->get(), o);
+  const rollout::RunPlan& plan = w.setup().plan;
+  auto curve_point = [&](int64_t v) {
+    double sum = 0;
+    for (const auto& c : plan.training) {
+      auto r = w.Run(EpisodeMode::kEvalCurve, v, c);
+      EXPECT_TRUE(r.ok()) << r.status();
+      sum += r->episode_return;
+    }
+    out.curve.push_back(sum / plan.training.size());
+  };
+  curve_point(0);
+  for (int64_t e = 0; e < o.episodes; ++e) {
+    auto r = w.Run(EpisodeMode::kTrain, e, plan.training[plan.ContextIndexForEpisode(e)]);
+    EXPECT_TRUE(r.ok()) << r.status();
+    if ((e + 1) % o.eval_every == 0) curve_point(e + 1);
+  }
+  for (const auto& c : plan.validation) {
+    auto r = w.Run(EpisodeMode::kEvalValidation, o.episodes, c);
+    EXPECT_TRUE(r.ok()) << r.status();
+    out.validation.push_back(r->episode_return);
+  }
+  out.env_steps = (*server)->env_steps();
+  return out;
+}
+
+TEST(RunServerTest, CentralInferenceGivesExactlyTheInProcessTrainersResults) {
+  rl::ConfigureLearnerMath();
+  for (const char* method : {"bt-sac", "bt-sac-episode", "sac"}) {
+    train::TrainOptions o = train::testing::TinyOptions(method, /*episodes=*/30, /*eval_every=*/10);
+    if (std::string(method) == "sac") o.episodes = 10, o.eval_every = 5;
+    auto t = train::Trainer::Create(o);
+    ASSERT_TRUE(t.ok());
+    ASSERT_TRUE((*t)->TrainAll(nullptr).ok());
+    auto eval = (*t)->Evaluate((*t)->validation_contexts());
+    ASSERT_TRUE(eval.ok());
+    const ServedRun served = Serve(o);
+    ASSERT_EQ(served.curve.size(), (*t)->curve().size()) << method;
+    for (size_t i = 0; i < served.curve.size(); ++i) {
+      EXPECT_EQ(served.curve[i], (*t)->curve()[i].mean_return) << method << " curve point " << i;
+    }
+    ASSERT_EQ(served.validation.size(), eval->contexts.size());
+    for (size_t i = 0; i < served.validation.size(); ++i) {
+      EXPECT_EQ(served.validation[i], eval->contexts[i].episode_return) << method << " validation " << i;
+    }
+    EXPECT_EQ(served.env_steps, (*t)->env_steps()) << method;
+  }
+}
+
+TEST(RunServerTest, AReRunEpisodeGetsTheSameActionsAndStoresItsTransitionsOnce) {
+  rl::ConfigureLearnerMath();
+  train::TrainOptions o = train::testing::TinyOptions("bt-sac", 5, 0);
+  auto server = RunServer::Create(o, 100);
+  ASSERT_TRUE(server.ok());
+  LoopbackWorker w(server->get(), o);
+  const auto& c = w.setup().plan.training[w.setup().plan.ContextIndexForEpisode(0)];
+  // A first attempt that dies after its first action: ask for step 0 only.
+  ActionRequest first;
+  first.episode = 0;
+  first.step = 0;
+  std::vector<float> obs0;
+  {
+    struct Capture : rollout::Policy {
+      Status Act(std::span<const float> obs, std::span<float> action) override {
+        seen.assign(obs.begin(), obs.end());
+        return CancelledError("worker died");
+      }
+      std::vector<float> seen;
+    } capture;
+    auto setup = train::BuildRunSetup(o);
+    auto actor = setup->method->NewActor(*setup->task, {});
+    (void)(*actor)->Run(c, capture, nullptr);
+    obs0 = capture.seen;
+  }
+  first.obs = obs0;
+  auto a1 = (*server)->Handle(first);
+  ASSERT_TRUE(a1.has_value() && a1->code == ReplyCode::kOk);
+  // The re-run: the whole episode from step 0.
+  auto r = w.Run(EpisodeMode::kTrain, 0, c);
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_EQ((*server)->episodes_done(), 1);
+  EXPECT_EQ((*server)->env_steps(), r->transitions);
+  // Its end delivered again (the summary was lost): acknowledged, nothing stored twice.
+  ActionRequest end;
+  end.episode = 0;
+  end.end = true;
+  auto again = (*server)->Handle(end);
+  ASSERT_TRUE(again.has_value());
+  EXPECT_EQ(again->code, ReplyCode::kOk);
+  EXPECT_EQ((*server)->env_steps(), r->transitions);
+}
+
+TEST(RunServerTest, BadRequestsAreRejectedCountedAndChangeNothing) {
+  rl::ConfigureLearnerMath();
+  train::TrainOptions o = train::testing::TinyOptions("bt-sac", 5, 0);
+  auto server = RunServer::Create(o, 100);
+  ASSERT_TRUE(server.ok());
+  RunServer& s = **server;
+  ActionRequest r;
+  r.episode = 0;
+  r.obs = {0.2f, 0.1f, 0.4f, 1.0f, 0.0f, std::nanf("")};
+  EXPECT_EQ(s.Handle(r)->code, ReplyCode::kRejected);
+  r.obs = std::vector<float>(300, 0.0f);
+  EXPECT_EQ(s.Handle(r)->code, ReplyCode::kRejected);
+  r.obs = {0.2f, 0.1f, 0.4f, 1.0f, 0.0f, 0.05f};
+  r.episode = 99;
+  EXPECT_EQ(s.Handle(r)->code, ReplyCode::kRejected) << "beyond the budget";
+  r.episode = 3;
+  EXPECT_FALSE(s.Handle(r).has_value()) << "a later episode waits for its predecessor";
+  ActionRequest ev;
+  ev.mode = EpisodeMode::kEvalCurve;
+  ev.obs = r.obs;
+  ev.eval_version = 3;  // not an evaluation point (eval_every 0): only 0 and the last
+  EXPECT_EQ(s.Handle(ev)->code, ReplyCode::kRejected);
+  ev.eval_version = 1000;
+  EXPECT_EQ(s.Handle(ev)->code, ReplyCode::kRejected);
+  ev.eval_version = 0;
+  EXPECT_EQ(s.Handle(ev)->code, ReplyCode::kOk);
+  // A transition that was never served.
+  ActionRequest t;
+  t.episode = 0;
+  t.step = 1;
+  t.obs = r.obs;
+  t.transition = rollout::Transition{r.obs, {0.1f, 0.1f}, 1.0, r.obs, false, 1, 0};
+  EXPECT_EQ(s.Handle(t)->code, ReplyCode::kRejected);
+  EXPECT_EQ(s.env_steps(), 0);
+  EXPECT_GE(s.counters().malformed, 3u);
+  EXPECT_GE(s.counters().future, 2u);
+}
+
+}  // namespace
+}  // namespace btrl::learner

@@ -1,0 +1,89 @@
+// RunLearner: one run's learning side — its replay table (behind the SB3 rate limiter), its SAC
+// learner and the policy it acts with — with no transport and no episode loop. The in-process
+// Trainer and the learner service both drive it the same way: for each transition, Insert (which
+// takes the gradient steps the rate limiter allows), and before each action, Explore/Greedy with
+// the weights after every earlier transition's gradient steps. Driven in the same order, it
+// produces the same floats wherever it runs.
+//
+// Randomness: minibatch sampling and the actor's update noise come from the run's replay and
+// update streams (state of this object, checkpointed); an episode's exploration noise comes from
+// the caller's per-episode stream (RunPlan::ExploreStream).
+//
+// Thread safety: none; one thread drives a RunLearner (call rl::ConfigureLearnerMath() first).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "core/common/random.h"
+#include "core/common/status.h"
+#include "core/rl/policy_snapshot.h"
+#include "core/rl/replay_table.h"
+#include "core/rl/sac_learner.h"
+#include "core/rl/sac_policy.h"
+#include "idl/checkpoint.pb.h"
+#include "workers/rollout/upper_level.h"
+
+namespace btrl::train {
+
+struct RunLearnerOptions {
+  rl::SacOptions sac;          // obs_dim, action_dim, widths, rates, reward scale
+  int batch_size = 256;
+  int64_t buffer_size = 1000000;
+  int learning_starts = 100;   // uniform random actions for the first transitions
+  int gradient_steps = 1;      // per inserted transition
+  uint64_t init_seed = 0;      // network initialisation
+  uint64_t replay_seed = 0;    // minibatch sampling
+  uint64_t update_seed = 0;    // update noise
+};
+
+class RunLearner {
+ public:
+  explicit RunLearner(const RunLearnerOptions& options);
+
+  const RunLearnerOptions& options() const { return options_; }
+  int obs_dim() const { return options_.sac.obs_dim; }
+  int action_dim() const { return options_.sac.action_dim; }
+
+  // Inserts transition t of training episode `episode` (key (episode, t.index)) and takes the
+  // gradient steps due after it. A duplicate key is AlreadyExists and changes nothing; a wrongly
+  // sized or non-finite transition is InvalidArgument and changes nothing; a failed gradient step
+  // is Internal (the run cannot continue).
+  Status Insert(int64_t episode, const rollout::Transition& t);
+
+  // A training action: uniform in [-1, 1] while fewer than learning_starts transitions are in, then
+  // a sample of the current policy; both draw from *episode_rng.
+  Status Explore(Rng& episode_rng, std::span<const float> obs, std::span<float> action);
+  // The deterministic action of the current policy.
+  Status Greedy(std::span<const float> obs, std::span<float> action);
+  // The current actor weights, labelled `version`.
+  rl::PolicySnapshot Snapshot(int64_t version);
+
+  int64_t env_steps() const { return table_.limiter().inserts(); }
+  int64_t gradient_steps() const { return learner_.num_updates(); }
+  int64_t duplicates() const { return table_.duplicates(); }
+  const rl::ReplayTable& table() const { return table_; }
+
+  // Checkpoints: the learner's state without the replay rows (those go to the replay log).
+  checkpoint::LearnerState Capture() const;
+  // Rows [from, to) of the replay table, serialised for the replay log.
+  std::string ReplayRows(int64_t from, int64_t to) const;
+  int64_t replay_row_bytes() const { return table_.buffer().bytes_per_transition(); }
+  // Restores a Capture() with the replay rows the checkpoint needs (its last `capacity` rows).
+  Status Restore(const checkpoint::LearnerState& state, std::string_view replay_rows);
+
+ private:
+  const rl::SacPolicy& CurrentPolicy();
+
+  RunLearnerOptions options_;
+  rl::SacLearner learner_;
+  rl::ReplayTable table_;
+  rl::SacPolicy policy_;
+  Rng replay_rng_, update_rng_;
+  rl::SacBatch batch_;
+};
+
+}  // namespace btrl::train

@@ -1,0 +1,152 @@
+#!/usr/bin/env bash
+# End-to-end tests of the sweep service as a user runs it (`btrl up` + `btrl sweep launch`), at
+# tiny budgets:
+#   1. equivalence: a one-run sweep with max_policy_lag 0 gives a curve and validation evaluation
+#      identical to `btrl train` with the same options, with 1 worker and with 3 workers;
+#   2. failures are invisible: a 3-run sweep during which a worker, the learner and the scheduler
+#      are each SIGKILLed (and restarted by `btrl up`) ends with every run finished and results
+#      identical to a fault-free sweep; episode counts show nothing lost or counted twice;
+#   3. bad input: a malformed config is refused with the field named; no scheduler -> a clear
+#      timeout naming the domain.
+# Each service uses its own DDS domain (shared memory + loopback only).
+# Usage: service_e2e.sh path/to/btrl
+set -uo pipefail
+BTRL="$1"
+T=$(mktemp -d)
+PIDS=()
+cleanup() {
+  for p in "${PIDS[@]}"; do kill -TERM "$p" 2>/dev/null; done
+  for p in "${PIDS[@]}"; do wait "$p" 2>/dev/null; done
+  rm -rf "$T"
+}
+trap cleanup EXIT
+fails=0
+pass() { echo "ok   $1"; }
+fail() { echo "FAIL $1"; fails=$((fails + 1)); }
+BASE_DOMAIN=$(( 120 + ($$ % 40) * 2 ))
+
+cat >"$T/one.pbtxt" <<'CFG'
+name: "e2e-one"
+task: "obstacle2d"
+methods: ["bt-sac"]
+num_contexts: [3]
+num_seeds: 1
+base_seed: 4
+episodes: 60
+checkpoint_every: 25
+evaluation { eval_every: 20 num_validation: 4 }
+sac { batch_size: 32 learning_starts: 20 hidden: [32, 32] }
+CFG
+
+# The same run in one process.
+"$BTRL" train --contexts 3 --seed 4 --episodes 60 --validation 4 --eval-every 20 --hidden 32,32 \
+  --batch-size 32 --learning-starts 20 --progress-every 0 --db "$T/train.db" >/dev/null 2>"$T/train.err" ||
+  fail "btrl train (reference): $(tail -3 "$T/train.err")"
+
+results() {  # DB RUN_FILTER -> curve and evaluation rows without run ids
+  "$BTRL" sql --db "$1" --format csv \
+    "SELECT r.num_contexts, r.seed, c.episode, c.mean_return, c.collisions, c.successes FROM curve c JOIN runs r ON r.id = c.run_id ORDER BY r.num_contexts, r.seed, c.episode"
+  "$BTRL" sql --db "$1" --format csv \
+    "SELECT r.num_contexts, r.seed, e.context_idx, e.episode_return, e.outcome, e.steps FROM evaluations e JOIN runs r ON r.id = e.run_id ORDER BY r.num_contexts, r.seed, e.context_idx"
+}
+
+# start_up DOMAIN DB WORKERS: runs `btrl up` in the background; echoes nothing, sets UP_PID.
+start_up() {
+  "$BTRL" up --domain "$1" --db "$2" --slots 2 --workers "$3" >"$T/up-$1.log" 2>&1 &
+  UP_PID=$!
+  PIDS+=("$UP_PID")
+}
+stop_up() {
+  kill -TERM "$UP_PID" 2>/dev/null
+  wait "$UP_PID" 2>/dev/null
+}
+
+results "$T/train.db" >"$T/train.csv"
+for workers in 1 3; do
+  d=$((BASE_DOMAIN + workers))
+  start_up "$d" "$T/svc$workers.db" "$workers"
+  if timeout 300 "$BTRL" sweep launch "$T/one.pbtxt" --wait --domain "$d" >"$T/launch$workers.out" 2>"$T/launch$workers.err"; then
+    results "$T/svc$workers.db" >"$T/svc$workers.csv"
+    if [ -s "$T/train.csv" ] && cmp -s "$T/train.csv" "$T/svc$workers.csv" && [ "$(wc -l <"$T/train.csv")" -eq 10 ]; then
+      pass "one-run sweep on btrl up with $workers worker(s) equals btrl train (curve and validation)"
+    else
+      fail "sweep with $workers worker(s) differs from btrl train: $(diff "$T/train.csv" "$T/svc$workers.csv" | head -5)"
+    fi
+  else
+    fail "sweep launch with $workers worker(s): $(tail -3 "$T/launch$workers.err") $(tail -5 "$T/up-$d.log")"
+  fi
+  stop_up
+done
+
+# 2. Faults.
+cat >"$T/three.pbtxt" <<'CFG'
+name: "e2e-faults"
+task: "obstacle2d"
+methods: ["bt-sac"]
+num_contexts: [2, 3, 4]
+num_seeds: 1
+episodes: 150
+checkpoint_every: 30
+evaluation { eval_every: 20 num_validation: 4 }
+sac { batch_size: 32 learning_starts: 20 hidden: [32, 32] }
+CFG
+d=$((BASE_DOMAIN + 10))
+start_up "$d" "$T/clean.db" 2
+timeout 300 "$BTRL" sweep launch "$T/three.pbtxt" --wait --domain "$d" >/dev/null 2>"$T/clean.err" ||
+  fail "fault-free sweep: $(tail -3 "$T/clean.err")"
+stop_up
+results "$T/clean.db" >"$T/clean.csv"
+
+d=$((BASE_DOMAIN + 11))
+start_up "$d" "$T/faults.db" 2
+timeout 400 "$BTRL" sweep launch "$T/three.pbtxt" --wait --domain "$d" >/dev/null 2>"$T/faults.err" &
+LAUNCH=$!
+PIDS+=("$LAUNCH")
+pid_of() { pgrep -f -- "$1.*--domain $d( |$)" | head -1; }
+sleep 6
+kill -KILL "$(pid_of "btrl worker --id [^ ]*worker-0")" 2>/dev/null && echo "     killed a worker"
+sleep 4
+kill -KILL "$(pid_of "btrl-ml learner")" 2>/dev/null && echo "     killed the learner"
+sleep 6
+kill -KILL "$(pid_of "btrl scheduler")" 2>/dev/null && echo "     killed the scheduler"
+if wait "$LAUNCH"; then
+  results "$T/faults.db" >"$T/faults.csv"
+  episodes=$("$BTRL" sql --db "$T/faults.db" --format csv "SELECT COUNT(*), COUNT(DISTINCT run_id || '/' || episode) FROM episodes" | tail -1)
+  finished=$("$BTRL" sql --db "$T/faults.db" --format csv "SELECT COUNT(*) FROM runs WHERE status = 'finished'" | tail -1)
+  restarts=$(grep -c "restarting" "$T/up-$d.log")
+  if [ -s "$T/clean.csv" ] && cmp -s "$T/clean.csv" "$T/faults.csv" && [ "$episodes" = "450,450" ] &&
+     [ "$finished" = "3" ] && [ "$restarts" -ge 3 ]; then
+    pass "a sweep with a worker, the learner and the scheduler SIGKILLed ends identical to a fault-free one ($episodes episodes, $restarts restarts)"
+  else
+    fail "faulty sweep differs (episodes $episodes, finished $finished, restarts $restarts): $(diff "$T/clean.csv" "$T/faults.csv" | head -5)"
+  fi
+else
+  fail "faulty sweep did not finish: $(tail -3 "$T/faults.err") / $(tail -5 "$T/up-$d.log")"
+fi
+stop_up
+
+# 3. Bad input.
+printf 'name: "bad"\ntask: "obstacle2d"\nmethods: ["ppo"]\nnum_contexts: [1]\n' >"$T/bad.pbtxt"
+d=$((BASE_DOMAIN + 12))
+start_up "$d" "$T/bad.db" 1
+"$BTRL" sweep launch "$T/bad.pbtxt" --domain "$d" >"$T/out" 2>"$T/err"
+rc=$?
+if [ "$rc" -eq 2 ] && grep -q "methods\[0\]: 'ppo' is not a method" "$T/err"; then
+  pass "a malformed sweep config is refused naming the field"
+else
+  fail "bad config: exit $rc, $(cat "$T/err")"
+fi
+stop_up
+"$BTRL" sweep launch "$T/one.pbtxt" --domain $((BASE_DOMAIN + 13)) --timeout 3 >"$T/out" 2>"$T/err"
+rc=$?
+if [ "$rc" -eq 1 ] && grep -q "no scheduler answered on DDS domain $((BASE_DOMAIN + 13))" "$T/err"; then
+  pass "no scheduler: a clear timeout naming the domain"
+else
+  fail "no scheduler: exit $rc, $(cat "$T/err")"
+fi
+
+if [ "$fails" -gt 0 ]; then
+  echo "$fails check(s) failed"
+  exit 1
+fi
+echo "all service checks passed"

@@ -1,0 +1,355 @@
+#include "workers/app/worker_service.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <list>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "core/common/logging.h"
+#include "idl/dds/btrlPubSubTypes.h"
+#include "services/common/process.h"
+#include "services/common/topics.h"
+#include "services/train/run_options.h"
+#include "services/train/run_setup.h"
+#include "workers/sim/task.h"
+
+namespace btrl::worker {
+namespace {
+
+namespace msg = btrl::msg;
+namespace topics = btrl::dds::topics;
+
+msg::Transition ToMsg(const rollout::Transition& t) {
+  msg::Transition m;
+  m.index(t.index);
+  m.obs(t.obs);
+  m.action(t.action);
+  m.reward(t.reward);
+  m.next_obs(t.next_obs);
+  m.terminal(t.terminal);
+  return m;
+}
+
+// A run's task and actor, built once from its options.
+struct RunActors {
+  int64_t run_id = 0;
+  train::RunSetup setup;
+  std::unique_ptr<rollout::EpisodeActor> actor;
+};
+
+}  // namespace
+
+class WorkerService::Impl {
+ public:
+  explicit Impl(const WorkerOptions& o) : options_(o) {}
+  ~Impl() { dds_.reset(); }
+
+  Status Init();
+  Status Run(const std::atomic<bool>* stop);
+
+ private:
+  class RemotePolicy;
+  class PendingSink;
+
+  void OnAssignment(const msg::EpisodeAssignment& a);
+  void OnReply(const msg::ActReply& r);
+  StatusOr<RunActors*> ActorsFor(const msg::EpisodeAssignment& a);
+  void RunAssignment(const msg::EpisodeAssignment& a);
+  // Sends `req` and waits for its reply (same lease and step), resending on RETRY.
+  StatusOr<msg::ActReply> Call(msg::ActRequest req);
+  bool Cancelled(uint64_t lease);
+  void PublishStatus();
+
+  WorkerOptions options_;
+  uint64_t incarnation_ = service::NewIncarnation();
+  std::unique_ptr<dds::Participant> dds_;
+  dds::Writer<msg::ActRequest> request_w_;
+  dds::Writer<msg::EpisodeSummary> summary_w_;
+  dds::Writer<msg::WorkerStatus> status_w_;
+  std::atomic<bool> stop_{false};
+  const std::atomic<bool>* external_stop_ = nullptr;
+
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::deque<msg::EpisodeAssignment> queue_;
+  uint64_t current_lease_ = 0;
+  std::atomic<bool> cancel_current_{false};
+  std::optional<msg::ActReply> reply_;
+  std::list<RunActors> actors_;  // most recent first
+  uint64_t episodes_done_ = 0;
+  double busy_since_ = 0, busy_total_ = 0, busy_window_start_ = 0;
+  double busy_fraction_ = 0;
+};
+
+WorkerService::WorkerService(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+WorkerService::~WorkerService() = default;
+Status WorkerService::Run(const std::atomic<bool>* stop) { return impl_->Run(stop); }
+
+StatusOr<std::unique_ptr<WorkerService>> WorkerService::Create(const WorkerOptions& options) {
+  WorkerOptions o = options;
+  if (o.worker_id.empty()) o.worker_id = service::HostName() + "/worker-" + std::to_string(getpid());
+  if (o.worker_id.size() > 64) return InvalidArgumentError("worker id longer than 64 characters");
+  if (!(o.action_timeout_s > 0)) return InvalidArgumentError("action timeout must be > 0");
+  auto impl = std::make_unique<Impl>(o);
+  BTRL_RETURN_IF_ERROR(impl->Init());
+  return std::unique_ptr<WorkerService>(new WorkerService(std::move(impl)));
+}
+
+Status WorkerService::Impl::Init() {
+  dds::DdsOptions d = options_.dds;
+  d.name = "btrl worker " + options_.worker_id;
+  BTRL_ASSIGN_OR_RETURN(dds_, dds::Participant::Create(d));
+  BTRL_ASSIGN_OR_RETURN(request_w_, dds_->MakeWriter<msg::ActRequestPubSubType>(topics::kActRequest, "stream"));
+  BTRL_ASSIGN_OR_RETURN(summary_w_, dds_->MakeWriter<msg::EpisodeSummaryPubSubType>(topics::kEpisodeSummary, "control"));
+  BTRL_ASSIGN_OR_RETURN(status_w_, dds_->MakeWriter<msg::WorkerStatusPubSubType>(topics::kWorkerStatus, "status"));
+  BTRL_RETURN_IF_ERROR(dds_->MakeReader<msg::EpisodeAssignmentPubSubType>(
+      topics::kAssign, "control", [this](const msg::EpisodeAssignment& a, const auto&) { OnAssignment(a); }));
+  BTRL_RETURN_IF_ERROR(dds_->MakeReader<msg::ActReplyPubSubType>(
+      topics::kActReply, "stream", [this](const msg::ActReply& r, const auto&) { OnReply(r); }));
+  return Status::Ok();
+}
+
+void WorkerService::Impl::OnAssignment(const msg::EpisodeAssignment& a) {
+  if (a.protocol() != msg::kProtocolVersion || a.worker_id().to_string() != options_.worker_id ||
+      a.worker_incarnation() != incarnation_) {
+    return;
+  }
+  std::lock_guard<std::mutex> lock(mu_);
+  if (a.cancel()) {
+    if (a.lease_id() == current_lease_) cancel_current_.store(true);
+    for (auto it = queue_.begin(); it != queue_.end();) {
+      it = it->lease_id() == a.lease_id() ? queue_.erase(it) : it + 1;
+    }
+  } else {
+    queue_.push_back(a);
+  }
+  cv_.notify_all();
+}
+
+void WorkerService::Impl::OnReply(const msg::ActReply& r) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (r.lease_id() != current_lease_ || current_lease_ == 0) return;
+  reply_ = r;
+  cv_.notify_all();
+}
+
+bool WorkerService::Impl::Cancelled(uint64_t lease) {
+  return cancel_current_.load() || stop_.load() || (external_stop_ != nullptr && external_stop_->load());
+}
+
+StatusOr<msg::ActReply> WorkerService::Impl::Call(msg::ActRequest req) {
+  const double deadline = service::MonotonicSeconds() + options_.action_timeout_s;
+  for (;;) {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      reply_.reset();
+    }
+    if (!request_w_.Write(req)) return UnavailableError("could not publish the action request");
+    std::unique_lock<std::mutex> lock(mu_);
+    for (;;) {
+      if (Cancelled(req.lease_id())) return CancelledError("the episode's lease was cancelled");
+      if (reply_.has_value() && reply_->step() == req.step()) break;
+      reply_.reset();
+      if (service::MonotonicSeconds() > deadline) {
+        return UnavailableError("no reply from the learner of run " + std::to_string(req.run_id()) + " within " +
+                                std::to_string(options_.action_timeout_s) + " s");
+      }
+      cv_.wait_for(lock, std::chrono::milliseconds(50));
+    }
+    msg::ActReply r = *reply_;
+    reply_.reset();
+    lock.unlock();
+    if (r.code() == msg::REPLY_OK) return r;
+    if (r.code() == msg::REPLY_REJECTED) return FailedPreconditionError("the learner refused: " + r.message().to_string());
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));  // REPLY_RETRY
+    if (service::MonotonicSeconds() > deadline) {
+      return UnavailableError("the learner of run " + std::to_string(req.run_id()) + " was not ready within " +
+                              std::to_string(options_.action_timeout_s) + " s: " + r.message().to_string());
+    }
+  }
+}
+
+// Holds the transition completed since the last action, for the next request.
+class WorkerService::Impl::PendingSink final : public rollout::TransitionSink {
+ public:
+  Status Accept(const rollout::Transition& t) override {
+    pending = t;
+    return Status::Ok();
+  }
+  std::optional<rollout::Transition> pending;
+};
+
+class WorkerService::Impl::RemotePolicy final : public rollout::Policy {
+ public:
+  RemotePolicy(Impl* w, msg::ActRequest base, PendingSink* sink) : w_(w), base_(std::move(base)), sink_(sink) {}
+  Status Act(std::span<const float> obs, std::span<float> action) override {
+    msg::ActRequest req = base_;
+    req.step(step_);
+    req.obs(std::vector<float>(obs.begin(), obs.end()));
+    if (sink_ != nullptr && sink_->pending.has_value()) {
+      req.transitions().push_back(ToMsg(*sink_->pending));
+      sink_->pending.reset();
+    }
+    BTRL_ASSIGN_OR_RETURN(msg::ActReply r, w_->Call(std::move(req)));
+    if (r.action().size() != action.size()) {
+      return InvalidArgumentError("the learner sent " + std::to_string(r.action().size()) + " action values, expected " +
+                                  std::to_string(action.size()));
+    }
+    std::copy(r.action().begin(), r.action().end(), action.begin());
+    ++step_;
+    return Status::Ok();
+  }
+  int step() const { return step_; }
+
+ private:
+  Impl* w_;
+  msg::ActRequest base_;
+  PendingSink* sink_;
+  int step_ = 0;
+};
+
+StatusOr<RunActors*> WorkerService::Impl::ActorsFor(const msg::EpisodeAssignment& a) {
+  for (auto it = actors_.begin(); it != actors_.end(); ++it) {
+    if (it->run_id == a.run_id()) {
+      actors_.splice(actors_.begin(), actors_, it);
+      return &actors_.front();
+    }
+  }
+  config::SweepConfig cell;
+  if (!cell.ParseFromArray(a.run_options().data(), static_cast<int>(a.run_options().size()))) {
+    return InvalidArgumentError("the run's options do not parse");
+  }
+  BTRL_ASSIGN_OR_RETURN(train::TrainOptions o, train::TrainOptionsFromCell(cell));
+  RunActors r;
+  r.run_id = a.run_id();
+  BTRL_ASSIGN_OR_RETURN(r.setup, train::BuildRunSetup(o));
+  BTRL_ASSIGN_OR_RETURN(r.actor, r.setup.method->NewActor(*r.setup.task, {.one_hot_index = o.one_hot_index}));
+  actors_.push_front(std::move(r));
+  while (actors_.size() > 8) actors_.pop_back();
+  return &actors_.front();
+}
+
+void WorkerService::Impl::RunAssignment(const msg::EpisodeAssignment& a) {
+  const double t0 = service::MonotonicSeconds();
+  msg::EpisodeSummary s;
+  s.protocol(msg::kProtocolVersion);
+  s.worker_id(options_.worker_id);
+  s.worker_incarnation(incarnation_);
+  s.lease_id(a.lease_id());
+  s.sweep_id(a.sweep_id());
+  s.run_id(a.run_id());
+  s.run_epoch(a.run_epoch());
+  s.mode(a.mode());
+  s.episode(a.episode());
+  s.eval_version(a.eval_version());
+  s.context_index(a.context_index());
+  auto fail = [&](const Status& st) {
+    s.failed(true);
+    s.error(st.ToString().substr(0, 511));
+    s.wall_ms((service::MonotonicSeconds() - t0) * 1000);
+    summary_w_.Write(s);
+    BTRL_LOG(WARNING) << "worker " << options_.worker_id << ": run " << a.run_id() << " lease " << a.lease_id()
+                      << " failed: " << st;
+  };
+  auto actors = ActorsFor(a);
+  if (!actors.ok()) return fail(actors.status());
+  const tasks::Context c(a.context_values().begin(), a.context_values().end());
+  if (Status v = (*actors)->setup.task->context_space().Validate(c); !v.ok()) return fail(v);
+  msg::ActRequest base;
+  base.protocol(msg::kProtocolVersion);
+  base.worker_id(options_.worker_id);
+  base.lease_id(a.lease_id());
+  base.run_id(a.run_id());
+  base.run_epoch(a.run_epoch());
+  base.mode(a.mode());
+  base.episode(a.episode());
+  base.eval_version(a.eval_version());
+  const bool train = a.mode() == msg::MODE_TRAIN;
+  PendingSink sink;
+  RemotePolicy policy(this, base, train ? &sink : nullptr);
+  auto r = (*actors)->actor->Run(c, policy, train ? &sink : nullptr, &cancel_current_);
+  if (!r.ok()) return fail(r.status());
+  if (train) {
+    msg::ActRequest end = base;
+    end.step(policy.step());
+    end.end(true);
+    if (sink.pending.has_value()) end.transitions().push_back(ToMsg(*sink.pending));
+    auto ack = Call(std::move(end));
+    if (!ack.ok()) return fail(ack.status());
+    s.env_steps(ack->env_steps());
+    s.gradient_steps(ack->gradient_steps());
+  }
+  s.episode_return(r->episode_return);
+  s.outcome(std::string(tasks::OutcomeName(r->outcome)));
+  s.steps(r->steps);
+  s.transitions(r->transitions);
+  s.wall_ms((service::MonotonicSeconds() - t0) * 1000);
+  summary_w_.Write(s);
+  ++episodes_done_;
+}
+
+void WorkerService::Impl::PublishStatus() {
+  msg::WorkerStatus s;
+  s.protocol(msg::kProtocolVersion);
+  s.worker_id(options_.worker_id);
+  s.incarnation(incarnation_);
+  s.host(service::HostName());
+  s.pid(static_cast<uint32_t>(getpid()));
+  for (const std::string& t : sim::SimTasks().names()) s.tasks().push_back(t);
+  s.hardware(false);
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    s.lease_id(current_lease_);
+    s.episodes_done(episodes_done_);
+    s.busy_fraction(busy_fraction_);
+  }
+  status_w_.Write(s);
+}
+
+Status WorkerService::Impl::Run(const std::atomic<bool>* stop) {
+  external_stop_ = stop;
+  auto stopped = [&] { return stop_.load() || (stop != nullptr && stop->load()); };
+  std::thread status([&] {
+    while (!stopped()) {
+      PublishStatus();
+      for (int i = 0; i < 4 && !stopped(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  });
+  BTRL_LOG(INFO) << "worker " << options_.worker_id << " on DDS domain " << options_.dds.domain_id;
+  busy_window_start_ = service::MonotonicSeconds();
+  while (!stopped()) {
+    msg::EpisodeAssignment a;
+    {
+      std::unique_lock<std::mutex> lock(mu_);
+      cv_.wait_for(lock, std::chrono::milliseconds(100), [&] { return !queue_.empty() || stopped(); });
+      const double now = service::MonotonicSeconds();
+      if (now - busy_window_start_ > 1.0) {
+        busy_fraction_ = std::min(1.0, busy_total_ / (now - busy_window_start_));
+        busy_total_ = 0;
+        busy_window_start_ = now;
+      }
+      if (queue_.empty()) continue;
+      a = queue_.front();
+      queue_.pop_front();
+      current_lease_ = a.lease_id();
+      cancel_current_.store(false);
+      reply_.reset();
+    }
+    const double t0 = service::MonotonicSeconds();
+    RunAssignment(a);
+    std::lock_guard<std::mutex> lock(mu_);
+    busy_total_ += service::MonotonicSeconds() - t0;
+    current_lease_ = 0;
+  }
+  stop_.store(true);
+  status.join();
+  return Status::Ok();
+}
+
+}  // namespace btrl::worker
