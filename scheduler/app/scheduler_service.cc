@@ -175,6 +175,7 @@ class SchedulerService::Impl {
   size_t rr_ = 0;
   uint64_t rejected_summaries_ = 0, rejected_workers_ = 0;
   std::map<std::pair<std::string, uint64_t>, msg::SweepReply> replies_;
+  std::set<uint64_t> banned_;  // worker incarnations refused for claiming a taken id
   double last_status_ = 0, last_maintenance_ = 0;
 };
 
@@ -373,10 +374,16 @@ void SchedulerService::Impl::Handle(const msg::WorkerStatus& s) {
   if (s.protocol() != msg::kProtocolVersion) return;
   const double now = service::MonotonicSeconds();
   auto it = workers_.find(s.worker_id().to_string());
+  if (banned_.contains(s.incarnation())) {
+    ++rejected_workers_;
+    return;
+  }
   if (it != workers_.end() && it->second.alive && it->second.incarnation != s.incarnation() &&
       now - it->second.last_seen < options_.worker_timeout_s) {
-    // Another live process claims this id: refuse the newcomer, keep the holder.
+    // Another live process claims this id: refuse the newcomer for good (a worker that really
+    // restarted comes back with a fresh incarnation once the old one has gone silent).
     ++rejected_workers_;
+    banned_.insert(s.incarnation());
     BTRL_LOG(WARNING) << "scheduler: refusing worker '" << s.worker_id().to_string() << "' (pid " << s.pid() << " on " << s.host().to_string()
                       << "): the id is held by a live worker";
     return;
