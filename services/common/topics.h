@@ -8,6 +8,7 @@ inline constexpr const char* kWorkerStatus = "rt/btrl/worker/status";         //
 inline constexpr const char* kAssign = "rt/btrl/assign";                       // control
 inline constexpr const char* kActRequest = "rt/btrl/act/request";              // stream
 inline constexpr const char* kActReply = "rt/btrl/act/reply";                  // stream
+inline constexpr const char* kTransitions = "rt/btrl/transitions";             // stream
 inline constexpr const char* kEpisodeSummary = "rt/btrl/episode/summary";      // control
 inline constexpr const char* kLearnerStatus = "rt/btrl/learner/status";        // status
 inline constexpr const char* kPlacement = "rt/btrl/learner/placement";         // control
