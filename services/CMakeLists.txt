@@ -3,4 +3,5 @@
 add_subdirectory(config)
 add_subdirectory(train)
 add_subdirectory(runner)
+add_subdirectory(report)
 add_subdirectory(cli)

@@ -1,0 +1,162 @@
+// WriteReport end to end on the fixture database: every file is written, the tables on disk are
+// the rendered ones, the figures are real SVG and PNG drawn by gnuplot and can be redrawn from
+// the files the report leaves, and index.html states the sweep's provenance and its problems.
+#include "services/report/report.h"
+
+#include <gtest/gtest.h>
+#include <tinyxml2.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "services/report/sweep_data.h"
+#include "services/report/table1.h"
+#include "services/report/testing/png_image.h"
+#include "services/report/testing/report_fixture.h"
+#include "storage/result_reader.h"
+#include "storage/testing/temp_dir.h"
+
+namespace btrl::report {
+namespace {
+
+namespace fs = std::filesystem;
+using storage::testing::ReadFileBytes;
+
+bool HaveGnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
+
+// "" when the file is an XML document whose root element is <svg> with width and height.
+std::string CheckSvg(const std::string& path) {
+  tinyxml2::XMLDocument doc;
+  if (doc.LoadFile(path.c_str()) != tinyxml2::XML_SUCCESS) return std::string("not XML: ") + doc.ErrorStr();
+  const tinyxml2::XMLElement* root = doc.RootElement();
+  if (root == nullptr) return "no root element";
+  if (std::string(root->Name()) != "svg") return std::string("root is <") + root->Name() + ">";
+  if (!root->Attribute("width") || !root->Attribute("height")) return "<svg> without width/height";
+  // Something is drawn: gnuplot writes paths for the curves and bands.
+  if (!root->FirstChildElement()) return "empty <svg>";
+  return "";
+}
+
+class ReportTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    db_ = dir_.File("fixture.db");
+    fixture_ = testing::BuildReportFixture(db_);
+  }
+  ReportOptions Options(int64_t sweep, const std::string& out) {
+    ReportOptions o;
+    o.db_path = db_;
+    o.sweep = sweep;
+    o.out_dir = dir_.File(out);
+    return o;
+  }
+
+  storage::testing::TempDir dir_;
+  std::string db_;
+  testing::ReportFixture fixture_;
+};
+
+TEST_F(ReportTest, WritesTablesFiguresAndIndex) {
+  if (!HaveGnuplot()) GTEST_SKIP() << "gnuplot is not installed (deploy/install-deps.sh installs gnuplot-nox)";
+  const ReportOptions o = Options(fixture_.table1_sweep, "report");
+  auto summary = WriteReport(o);
+  ASSERT_TRUE(summary.ok()) << summary.status();
+
+  // The tables on disk are exactly the rendered ones (their text is pinned in table1_test.cc).
+  auto reader = storage::ResultReader::Open(db_);
+  ASSERT_TRUE(reader.ok());
+  auto data = LoadSweep(**reader, fixture_.table1_sweep);
+  ASSERT_TRUE(data.ok());
+  const Table1 t = BuildTable1(*data);
+  EXPECT_EQ(ReadFileBytes(o.out_dir + "/table1.md"), Table1Markdown(t));
+  EXPECT_EQ(ReadFileBytes(o.out_dir + "/table1.tex"), Table1Latex(t));
+  EXPECT_EQ(ReadFileBytes(o.out_dir + "/table1.csv"), Table1Csv(t));
+
+  for (const char* f : {"index.html", "convergence.md", "convergence.csv", "fig4a.gp", "plot.sh",
+                        "data/fig4a_n1_bt-sac.dat", "data/fig4a_n1_sac.dat", "data/fig4a_n5_bt-sac.dat",
+                        "data/fig4a_n5_sac.dat"}) {
+    EXPECT_TRUE(fs::is_regular_file(o.out_dir + "/" + f)) << f;
+  }
+  // The validation-set runs are not learning-curve panels.
+  EXPECT_FALSE(fs::exists(o.out_dir + "/data/fig4a_n4_bt-sac.dat"));
+
+  EXPECT_EQ(CheckSvg(o.out_dir + "/fig4a.svg"), "");
+  const std::string png = ReadFileBytes(o.out_dir + "/fig4a.png");
+  testing::PngHeader header;
+  ASSERT_EQ(testing::CheckPngStructure(png, &header), "");
+  EXPECT_GE(header.width, 400u);
+  EXPECT_GE(header.height, 300u);
+  testing::RgbaImage image;
+  std::string error;
+  ASSERT_TRUE(testing::ReadPng(o.out_dir + "/fig4a.png", &image, &error)) << error;
+  const testing::InkStats ink = testing::Ink(image, 0, 0, image.width, image.height);
+  EXPECT_GT(ink.ink_fraction, 0.01) << "the PNG is (nearly) blank";
+  EXPECT_GT(ink.distinct_colors, 20);
+
+  // The data file has the mean and the band of the finished seeds only.
+  const std::string dat = ReadFileBytes(o.out_dir + "/data/fig4a_n5_bt-sac.dat");
+  EXPECT_NE(dat.find("2 of 3 seeds finished"), std::string::npos) << dat;
+  EXPECT_NE(dat.find("\n0 100 0 100 100 2\n"), std::string::npos) << dat;
+
+  const std::string gp = ReadFileBytes(o.out_dir + "/fig4a.gp");
+  EXPECT_NE(gp.find("BT-SAC (n = 2 of 3 seeds)"), std::string::npos);
+  EXPECT_NE(gp.find("set arrow from 300, graph 0 to 300, graph 1"), std::string::npos);  // BT-SAC n = 1
+
+  const std::string html = ReadFileBytes(o.out_dir + "/index.html");
+  for (const char* s : {"<table id=\"table1\">", "<img src=\"fig4a.svg\"", "0123abcd", "table1-fixture",
+                        "BT-SAC, n = 5, K = 3: 2 of 3 seeds finished (seed 2 failed: worker lost)",
+                        "SAC, n = 5, K = 3: 2 of 3 seeds finished (seed 2 running)", "1520 ± 28 (n = 2 of 3)",
+                        "sweep not finished", "Trained on validation set (n = 4)", "num_seeds: 3"}) {
+    EXPECT_NE(html.find(s), std::string::npos) << s;
+  }
+  EXPECT_EQ(summary->notes.size(), 2u);
+}
+
+TEST_F(ReportTest, FiguresRedrawFromTheFilesTheReportLeaves) {
+  if (!HaveGnuplot()) GTEST_SKIP() << "gnuplot is not installed (deploy/install-deps.sh installs gnuplot-nox)";
+  const ReportOptions o = Options(fixture_.fig4b_sweep, "fig4b");
+  auto summary = WriteReport(o);
+  ASSERT_TRUE(summary.ok()) << summary.status();
+  EXPECT_TRUE(summary->notes.empty());
+  const std::string svg = o.out_dir + "/fig4b.svg", png = o.out_dir + "/fig4b.png";
+  EXPECT_EQ(CheckSvg(svg), "");
+  fs::remove(svg);
+  fs::remove(png);
+  ASSERT_EQ(std::system(("sh " + o.out_dir + "/plot.sh").c_str()), 0);
+  EXPECT_EQ(CheckSvg(svg), "");
+  EXPECT_EQ(testing::CheckPngStructure(ReadFileBytes(png)), "");
+  const std::string html = ReadFileBytes(o.out_dir + "/index.html");
+  EXPECT_NE(html.find("Commit</th><td>unknown"), std::string::npos);
+  EXPECT_NE(html.find("<img src=\"fig4b.svg\""), std::string::npos);
+}
+
+TEST_F(ReportTest, WithoutGnuplotEverythingElseIsWrittenAndTheFailureIsReported) {
+  ReportOptions o = Options(fixture_.table1_sweep, "nognuplot");
+  o.gnuplot = "/nonexistent/gnuplot";
+  auto summary = WriteReport(o);
+  ASSERT_FALSE(summary.ok());
+  EXPECT_EQ(summary.status().code(), StatusCode::kFailedPrecondition);
+  EXPECT_NE(summary.status().message().find("gnuplot-nox"), std::string::npos) << summary.status();
+  EXPECT_TRUE(fs::is_regular_file(o.out_dir + "/table1.md"));
+  EXPECT_TRUE(fs::is_regular_file(o.out_dir + "/fig4a.gp"));
+  EXPECT_FALSE(fs::exists(o.out_dir + "/fig4a.svg"));
+  const std::string html = ReadFileBytes(o.out_dir + "/index.html");
+  EXPECT_NE(html.find("figure fig4a not rendered"), std::string::npos);
+  EXPECT_EQ(html.find("<img"), std::string::npos);
+}
+
+TEST_F(ReportTest, BadInputWritesNothing) {
+  auto missing_sweep = WriteReport(Options(42, "none"));
+  ASSERT_FALSE(missing_sweep.ok());
+  EXPECT_EQ(missing_sweep.status().code(), StatusCode::kNotFound);
+  ReportOptions o = Options(fixture_.table1_sweep, "none");
+  o.db_path = dir_.File("missing.db");
+  auto missing_db = WriteReport(o);
+  ASSERT_FALSE(missing_db.ok());
+  EXPECT_EQ(missing_db.status().code(), StatusCode::kNotFound);
+  EXPECT_FALSE(fs::exists(dir_.File("none")));
+  EXPECT_FALSE(fs::exists(dir_.File("missing.db")));
+}
+
+}  // namespace
+}  // namespace btrl::report

@@ -1,0 +1,183 @@
+#include "services/report/sweep_data.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <ctime>
+#include <map>
+#include <set>
+
+#include "services/config/run_spec.h"
+#include "services/config/sweep_config.h"
+
+namespace btrl::report {
+namespace {
+
+constexpr std::string_view kValidationSuffix = "-on-validation";
+
+bool EndsWith(std::string_view s, std::string_view suffix) {
+  return s.size() >= suffix.size() && s.substr(s.size() - suffix.size()) == suffix;
+}
+
+// The value of the first "# commit: <rev>" comment line, trimmed.
+std::string CommitFromConfigText(const std::string& text) {
+  size_t pos = 0;
+  while (pos < text.size()) {
+    size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    std::string_view line(text.data() + pos, end - pos);
+    pos = end + 1;
+    size_t i = 0;
+    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+    if (i >= line.size() || line[i] != '#') continue;
+    ++i;
+    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+    constexpr std::string_view kKey = "commit:";
+    if (line.substr(i, kKey.size()) != kKey) continue;
+    std::string_view rev = line.substr(i + kKey.size());
+    while (!rev.empty() && std::isspace(static_cast<unsigned char>(rev.front()))) rev.remove_prefix(1);
+    while (!rev.empty() && std::isspace(static_cast<unsigned char>(rev.back()))) rev.remove_suffix(1);
+    if (!rev.empty()) return std::string(rev);
+  }
+  return "";
+}
+
+}  // namespace
+
+std::optional<double> ParseUtcTime(const std::string& iso) {
+  int y, mo, d, h, mi;
+  double s;
+  char z = 0;
+  if (std::sscanf(iso.c_str(), "%4d-%2d-%2dT%2d:%2d:%lf%c", &y, &mo, &d, &h, &mi, &s, &z) != 7 || z != 'Z') {
+    return std::nullopt;
+  }
+  std::tm tm{};
+  tm.tm_year = y - 1900;
+  tm.tm_mon = mo - 1;
+  tm.tm_mday = d;
+  tm.tm_hour = h;
+  tm.tm_min = mi;
+  tm.tm_sec = 0;
+  return static_cast<double>(timegm(&tm)) + s;
+}
+
+std::string MethodLabel(const std::string& method) {
+  if (method == "bt-sac") return "BT-SAC";
+  if (method == "sac") return "SAC";
+  if (method == "bt-bo") return "BT-BO";
+  if (method == "bt-sac-episode") return "BT-SAC (episode-based)";
+  return method;
+}
+
+std::string CellTitle(const CellKey& c) {
+  return MethodLabel(c.method) + ", n = " + std::to_string(c.num_contexts) + ", K = " + std::to_string(c.num_actions) +
+         (c.on_validation ? " (trained on the validation set)" : "");
+}
+
+int MethodRank(const std::string& method) {
+  static const char* const kOrder[] = {"bt-sac", "sac", "bt-bo", "bt-sac-episode"};
+  for (int i = 0; i < 4; ++i) {
+    if (method == kOrder[i]) return i;
+  }
+  return 4;
+}
+
+int SweepData::ExpectedSeeds(const CellKey& cell) const {
+  if (std::find(expected_cells.begin(), expected_cells.end(), cell) != expected_cells.end()) {
+    return num_seeds;
+  }
+  int expected = 0;
+  for (const RunData* r : RunsOf(cell)) expected = std::max(expected, r->info.record.seed_index + 1);
+  return expected;
+}
+
+std::vector<const RunData*> SweepData::RunsOf(const CellKey& cell) const {
+  std::vector<const RunData*> out;
+  for (const RunData& r : runs) {
+    if (r.cell == cell) out.push_back(&r);
+  }
+  std::sort(out.begin(), out.end(), [](const RunData* a, const RunData* b) {
+    return a->info.record.seed_index < b->info.record.seed_index;
+  });
+  return out;
+}
+
+std::vector<CellKey> SweepData::Cells() const {
+  std::set<CellKey> cells(expected_cells.begin(), expected_cells.end());
+  for (const RunData& r : runs) cells.insert(r.cell);
+  return {cells.begin(), cells.end()};
+}
+
+StatusOr<SweepData> LoadSweep(storage::ResultReader& reader, int64_t sweep) {
+  SweepData data;
+  storage::RunFilter filter{.sweep = sweep};
+  BTRL_ASSIGN_OR_RETURN(std::vector<storage::SweepInfo> sweeps, reader.Sweeps(filter));
+  if (sweeps.size() != 1) return NotFoundError("sweep " + std::to_string(sweep) + " does not exist");
+  data.sweep = std::move(sweeps.front());
+  data.commit = CommitFromConfigText(data.sweep.config_text);
+
+  if (data.sweep.config_text.empty()) {
+    data.config_problem = "no config text was stored with this sweep";
+  } else {
+    auto loaded = config::SweepConfigFromText(data.sweep.config_text, "sweeps.config_text");
+    if (!loaded.ok()) {
+      data.config_problem = loaded.status().message();
+    } else {
+      data.config = loaded->config;
+      data.num_seeds = loaded->config.num_seeds();
+      BTRL_ASSIGN_OR_RETURN(std::vector<config::RunSpec> specs, config::ExpandRuns(loaded->config));
+      for (const config::RunSpec& s : specs) {
+        CellKey k{s.task, s.method, s.num_contexts, s.num_actions, false};
+        if (std::find(data.expected_cells.begin(), data.expected_cells.end(), k) == data.expected_cells.end()) {
+          data.expected_cells.push_back(std::move(k));
+        }
+      }
+    }
+  }
+
+  BTRL_ASSIGN_OR_RETURN(std::vector<storage::RunInfo> runs, reader.Runs(filter));
+  BTRL_ASSIGN_OR_RETURN(std::vector<storage::RunEvaluation> evals, reader.Evaluations(filter));
+  BTRL_ASSIGN_OR_RETURN(std::vector<storage::RunCurvePoint> curves, reader.Curves(filter));
+  std::map<int64_t, std::vector<const storage::EvaluationRow*>> evals_by_run;
+  for (const auto& e : evals) evals_by_run[e.run_id].push_back(&e.row);
+  std::map<int64_t, std::vector<storage::CurveRow>> curve_by_run;
+  for (const auto& p : curves) curve_by_run[p.run_id].push_back(p.point);
+
+  for (storage::RunInfo& info : runs) {
+    RunData r;
+    const storage::RunRecord& rec = info.record;
+    std::string method = rec.method;
+    bool on_validation = false;
+    if (EndsWith(method, kValidationSuffix) && method.size() > kValidationSuffix.size()) {
+      method.resize(method.size() - kValidationSuffix.size());
+      on_validation = true;
+    } else {
+      BTRL_ASSIGN_OR_RETURN(auto training, reader.Contexts(info.id, storage::ContextSetKind::kTraining));
+      BTRL_ASSIGN_OR_RETURN(auto validation, reader.Contexts(info.id, storage::ContextSetKind::kValidation));
+      on_validation = !training.empty() && training == validation;
+    }
+    r.cell = {rec.task, method, rec.num_contexts, rec.num_actions, on_validation};
+    if (info.status == "finished") {
+      if (auto it = evals_by_run.find(info.id); it != evals_by_run.end() && !it->second.empty()) {
+        RunValidation v;
+        double sum = 0;
+        for (const storage::EvaluationRow* e : it->second) {
+          sum += e->episode_return;
+          v.collisions += e->outcome == "collision";
+          v.successes += e->outcome == "success";
+        }
+        v.num_validation = static_cast<int>(it->second.size());
+        v.mean_return = sum / v.num_validation;
+        r.validation = v;
+      }
+    }
+    if (auto it = curve_by_run.find(info.id); it != curve_by_run.end()) r.curve = std::move(it->second);
+    const auto started = ParseUtcTime(info.started_at), finished = ParseUtcTime(info.finished_at);
+    if (started && finished && *finished >= *started) r.wall_seconds = *finished - *started;
+    r.info = std::move(info);
+    data.runs.push_back(std::move(r));
+  }
+  return data;
+}
+
+}  // namespace btrl::report

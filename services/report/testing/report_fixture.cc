@@ -1,0 +1,167 @@
+#include "services/report/testing/report_fixture.h"
+
+#include <algorithm>
+#include <vector>
+
+#include "core/common/logging.h"
+#include "storage/result_store.h"
+
+namespace btrl::report::testing {
+namespace {
+
+using storage::CheckpointWrite;
+using storage::ContextSetKind;
+using storage::CurveRow;
+using storage::EvaluationRow;
+using storage::ResultStore;
+
+constexpr const char* kTable1Config = R"pb(# Table 1 fixture for the report tests.
+# commit: 0123abcd
+name: "table1-fixture"
+task: "obstacle2d"
+methods: ["bt-sac", "sac"]
+num_contexts: [1, 5]
+num_seeds: 3
+episodes: 400
+)pb";
+
+constexpr const char* kFig4bConfig = R"pb(name: "fig4b-fixture"
+task: "obstacle2d-forbidden"
+methods: ["bt-sac", "bt-sac-episode"]
+num_contexts: [4]
+num_actions: [3, 4]
+num_seeds: 2
+episodes: 400
+)pb";
+
+std::vector<std::vector<double>> ValidationContexts() {
+  return {{0.10, 0.10, 0.30}, {0.20, 0.15, 0.40}, {0.30, 0.20, 0.50}, {0.40, 0.25, 0.25}};
+}
+
+std::vector<std::vector<double>> TrainingContexts(int n) {
+  std::vector<std::vector<double>> out;
+  for (int i = 0; i < n; ++i) out.push_back({0.05 + 0.09 * i, 0.12, 0.35});
+  return out;
+}
+
+// 4 evaluation rows with the given mean return; the first `collisions` collide.
+std::vector<EvaluationRow> Evaluation(double mean, int collisions) {
+  const auto contexts = ValidationContexts();
+  const double offsets[] = {-30, -10, 10, 30};
+  std::vector<EvaluationRow> rows;
+  for (int i = 0; i < 4; ++i) {
+    rows.push_back({i, contexts[i], mean + offsets[i], i < collisions ? "collision" : "success", 60});
+  }
+  return rows;
+}
+
+// Points every 20 episodes over [0, last]: 100 rising linearly to `plateau` at episode `p`.
+std::vector<CurveRow> Curve(int p, double plateau, int last = 400) {
+  std::vector<CurveRow> c;
+  for (int e = 0; e <= last; e += 20) {
+    const double f = std::min(1.0, static_cast<double>(e) / p);
+    c.push_back({e, 100 + (plateau - 100) * f, 0, 4});
+  }
+  return c;
+}
+
+class Builder {
+ public:
+  explicit Builder(const std::string& path) {
+    auto s = ResultStore::Open(path);
+    BTRL_CHECK(s.ok()) << s.status();
+    store_ = std::move(*s);
+  }
+  int64_t Sweep(const std::string& name, const std::string& config) {
+    auto id = store_->CreateSweep(name, config);
+    BTRL_CHECK(id.ok()) << id.status();
+    return *id;
+  }
+  // A run with its context sets; on_validation: training = validation contexts.
+  int64_t Run(int64_t sweep, const std::string& task, const std::string& method, int n, int k, int seed,
+              bool on_validation = false) {
+    auto r = store_->FindOrCreateRun({sweep, task, method, n, k, seed, 100 + seed, "{\"fixture\":1}"});
+    BTRL_CHECK(r.ok()) << r.status();
+    Check(store_->SetContexts(*r, ContextSetKind::kTraining, on_validation ? ValidationContexts() : TrainingContexts(n)));
+    Check(store_->SetContexts(*r, ContextSetKind::kValidation, ValidationContexts()));
+    Check(store_->MarkRunStarted(*r));
+    return *r;
+  }
+  void Checkpoint(int64_t run, std::vector<CurveRow> curve) {
+    CheckpointWrite w;
+    w.episode = curve.empty() ? 0 : curve.back().episode;
+    w.state.assign(4, 's');
+    w.curve = std::move(curve);
+    w.replay_capacity = 100;
+    Check(store_->CommitCheckpoint(run, w));
+  }
+  void Finish(int64_t run, double mean, int collisions) { Check(store_->FinishRun(run, Evaluation(mean, collisions))); }
+  void Fail(int64_t run, const std::string& error) { Check(store_->MarkRunFailed(run, error)); }
+  void FinishSweep(int64_t sweep) { Check(store_->FinishSweep(sweep)); }
+
+ private:
+  static void Check(const Status& s) { BTRL_CHECK(s.ok()) << s; }
+  std::unique_ptr<ResultStore> store_;
+};
+
+}  // namespace
+
+ReportFixture BuildReportFixture(const std::string& db_path) {
+  Builder b(db_path);
+  ReportFixture f;
+  f.table1_sweep = b.Sweep("table1-fixture", kTable1Config);
+  const std::string task = "obstacle2d";
+  auto bt_curve = [](int seed) { return Curve(100 + 20 * seed, 1000 + 10 * seed); };
+  auto sac_curve = [](int seed) { return Curve(200 + 40 * seed, 700); };
+  const double bt1[] = {1000, 1100, 1200}, sac1[] = {600, 700, 950};
+  const int bt1_coll[] = {2, 1, 3}, sac1_coll[] = {4, 3, 4};
+  for (int s = 0; s < 3; ++s) {
+    int64_t r = b.Run(f.table1_sweep, task, "bt-sac", 1, 3, s);
+    b.Checkpoint(r, bt_curve(s));
+    b.Finish(r, bt1[s], bt1_coll[s]);
+    r = b.Run(f.table1_sweep, task, "sac", 1, 3, s);
+    b.Checkpoint(r, sac_curve(s));
+    b.Finish(r, sac1[s], sac1_coll[s]);
+  }
+  const double bt5[] = {1500, 1540}, sac5[] = {1400, 1460};
+  const int bt5_coll[] = {0, 1};
+  for (int s = 0; s < 2; ++s) {
+    int64_t r = b.Run(f.table1_sweep, task, "bt-sac", 5, 3, s);
+    b.Checkpoint(r, bt_curve(s));
+    b.Finish(r, bt5[s], bt5_coll[s]);
+    r = b.Run(f.table1_sweep, task, "sac", 5, 3, s);
+    b.Checkpoint(r, sac_curve(s));
+    b.Finish(r, sac5[s], 1);
+  }
+  // bt-sac n=5 seed 2 failed half-way; sac n=5 seed 2 is still running.
+  int64_t r = b.Run(f.table1_sweep, task, "bt-sac", 5, 3, 2);
+  b.Checkpoint(r, Curve(100, 300, 200));
+  b.Fail(r, "worker lost");
+  r = b.Run(f.table1_sweep, task, "sac", 5, 3, 2);
+  b.Checkpoint(r, Curve(200, 500, 100));
+  // Trained on the validation set: bt-sac by its context sets, bt-bo by its method name.
+  const double val_bt[] = {1580, 1590, 1600}, val_bo[] = {1610, 1612, 1614};
+  for (int s = 0; s < 3; ++s) {
+    r = b.Run(f.table1_sweep, task, "bt-sac", 4, 3, s, /*on_validation=*/true);
+    b.Checkpoint(r, bt_curve(s));
+    b.Finish(r, val_bt[s], 0);
+    r = b.Run(f.table1_sweep, task, "bt-bo-on-validation", 4, 3, s);
+    b.Finish(r, val_bo[s], 0);
+  }
+
+  f.fig4b_sweep = b.Sweep("fig4b-fixture", kFig4bConfig);
+  for (int k = 3; k <= 4; ++k) {
+    for (int s = 0; s < 2; ++s) {
+      r = b.Run(f.fig4b_sweep, "obstacle2d-forbidden", "bt-sac", 4, k, s);
+      b.Checkpoint(r, Curve(100 + 20 * s, 1000 - 50 * (k - 3)));
+      b.Finish(r, 1300 + 10 * s - 50 * (k - 3), 0);
+      r = b.Run(f.fig4b_sweep, "obstacle2d-forbidden", "bt-sac-episode", 4, k, s);
+      b.Checkpoint(r, Curve(240 + 40 * (k - 3), 800 - 200 * (k - 3)));
+      b.Finish(r, 900 + 10 * s - 200 * (k - 3), k - 2);
+    }
+  }
+  b.FinishSweep(f.fig4b_sweep);
+  return f;
+}
+
+}  // namespace btrl::report::testing
