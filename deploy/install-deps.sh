@@ -15,6 +15,8 @@ PACKAGES=(
   libfastrtps-dev fastddsgen fastdds-tools
   libgtest-dev libgmock-dev
   iproute2
+  gnuplot-nox fonts-dejavu-core  # btrl report draws its figures with gnuplot (SVG + pngcairo)
+  libpng-dev chromium            # report tests: decode PNGs; render index.html headless
 )
 
 missing=()

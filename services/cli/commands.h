@@ -29,6 +29,8 @@ namespace btrl::cli {
 int QueryCommand(const std::vector<std::string>& args);  // btrl query <what> [filters] [--format]
 int SqlCommand(const std::vector<std::string>& args);    // btrl sql "SELECT ..."
 int DbCommand(const std::vector<std::string>& args);     // btrl db check|backup|migrate
+// btrl report --sweep ID --out DIR: Table 1, Fig. 4a/4b and index.html (report_command.cc).
+int ReportCommand(const std::vector<std::string>& args);
 
 // Fail() with the exit code a status calls for: 2 for bad input (kInvalidArgument, kNotFound,
 // kAlreadyExists), 1 for anything else.

@@ -18,7 +18,8 @@ constexpr const char* kUsage =
     "  config    validate a sweep config file and list the runs it expands into\n"
     "  query     results database: sweeps, runs, curves, evals, episodes, aggregates (read-only)\n"
     "  sql       one read-only SQL statement on a results database\n"
-    "  db        results database maintenance: check, backup, migrate\n";
+    "  db        results database maintenance: check, backup, migrate\n"
+    "  report    Table 1, Fig. 4a/4b and an index.html of one sweep (read-only)\n";
 
 }  // namespace
 
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
   if (command == "query") return btrl::cli::QueryCommand(args);
   if (command == "sql") return btrl::cli::SqlCommand(args);
   if (command == "db") return btrl::cli::DbCommand(args);
+  if (command == "report") return btrl::cli::ReportCommand(args);
   std::fprintf(stderr, "btrl: unknown command '%s'\n%s", command.c_str(), kUsage);
   return 2;
 }
