@@ -129,6 +129,7 @@ Table1 BuildTable1(const SweepData& data) {
 }
 
 std::string Table1Markdown(const Table1& t) {
+  if (t.rows.empty()) return "(this sweep has no runs)\n";
   // Appends one cell (appending piecewise also keeps GCC 12's false -Wrestrict away).
   auto cell = [](std::string& out, const std::string& text) {
     out += ' ';
@@ -157,6 +158,7 @@ std::string Table1Markdown(const Table1& t) {
 }
 
 std::string Table1Latex(const Table1& t) {
+  if (t.rows.empty()) return "% Table 1 (btrl report): this sweep has no runs.\n";
   const size_t lead = t.show_k ? 2 : 1, m = t.methods.size();
   std::string out = "% Table 1 (btrl report): mean $\\pm$ sample std over seeds. Needs \\usepackage{booktabs}.\n";
   out += "\\begin{tabular}{" + std::string(lead, 'l') + std::string(2 * m, 'c') + "}\n\\toprule\n";

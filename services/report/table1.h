@@ -55,6 +55,7 @@ struct Table1 {
 // Table1::task is the first cell's).
 Table1 BuildTable1(const SweepData& data);
 
+// A sweep without runs renders as one line saying so.
 std::string Table1Markdown(const Table1& t);
 std::string Table1Latex(const Table1& t);
 // One row per (table row, method): task, num_actions, num_contexts, trained_on_validation,

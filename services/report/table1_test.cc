@@ -137,6 +137,15 @@ TEST(FormatStatTest, RoundsLikeThePaperAndNeverPrintsMinusZero) {
   EXPECT_EQ(FormatStat(SummarizeSeeds({}, 10), 1, /*latex=*/true), "-- ($n = 0$ of 10)");
 }
 
+TEST(Table1EmptyTest, ASweepWithoutRunsSaysSo) {
+  const Table1 t = BuildTable1(SweepData{});
+  EXPECT_EQ(Table1Markdown(t), "(this sweep has no runs)\n");
+  EXPECT_EQ(Table1Latex(t), "% Table 1 (btrl report): this sweep has no runs.\n");
+  EXPECT_EQ(Table1Csv(t),
+            "task,num_actions,num_contexts,trained_on_validation,method,seeds_finished,seeds_expected,"
+            "reward_mean,reward_std,collisions_mean,collisions_std\n");
+}
+
 TEST_F(Table1Test, SweepDataClassifiesRunsAndFindsTheCommit) {
   const SweepData d = Load(fixture_.table1_sweep);
   EXPECT_EQ(d.commit, "0123abcd");
