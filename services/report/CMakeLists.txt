@@ -20,7 +20,7 @@ if(BTRL_BUILD_TESTS)
   target_link_libraries(btrl_report_testing PUBLIC btrl_report btrl_storage_testing PNG::PNG GTest::gtest)
 endif()
 btrl_test(NAME report_test
-  SOURCES convergence_test.cc table1_test.cc report_test.cc
+  SOURCES convergence_test.cc gnuplot_figure_test.cc table1_test.cc report_test.cc
   LIBS btrl_report_testing tinyxml2::tinyxml2)
 # Renders index.html in headless Chromium (skips, saying so, when chromium is not installed).
 btrl_test(NAME report_browser_test SOURCES report_browser_test.cc LIBS btrl_report_testing

@@ -119,7 +119,11 @@ std::string GnuplotScript(const FigureSpec& f, const std::string& provenance) {
       s += "  plot 2 notitle\n";
       continue;
     }
-    plots.push_back("keyentry with lines dt 2 lw 1.5 lc rgb \"#555555\" title \"convergence (mean curve)\"");
+    bool any_converged = false;
+    for (const CurveSeries& c : p.series) any_converged |= !c.points.empty() && c.mean_convergence.has_value();
+    if (any_converged) {
+      plots.push_back("keyentry with lines dt 2 lw 1.5 lc rgb \"#555555\" title \"convergence (mean curve)\"");
+    }
     s += "  plot ";
     for (size_t i = 0; i < plots.size(); ++i) s += (i ? ", \\\n       " : "") + plots[i];
     s += "\n";
