@@ -49,6 +49,7 @@ add_subdirectory(workers/app)         # btrl worker
 add_subdirectory(services/learner)    # btrl learner
 add_subdirectory(scheduler)           # sweep policy (pure) + btrl scheduler
 add_subdirectory(services/runner)
+add_subdirectory(services/report)     # btrl report (no LibTorch)
 add_subdirectory(services/cli)
 if(BTRL_BUILD_TESTS)
   add_subdirectory(tests)

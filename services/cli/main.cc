@@ -28,6 +28,7 @@ constexpr const char* kUsage =
     "  query     results database: sweeps, runs, curves, evals, episodes, aggregates (read-only)\n"
     "  sql       one read-only SQL statement on a results database\n"
     "  db        results database maintenance: check, backup, migrate\n"
+    "  report    Table 1, Fig. 4a/4b and an index.html of one sweep (read-only)\n"
     "  scheduler | learner | worker   the service's processes (what `btrl up` starts)\n";
 
 bool IsMlCommand(const std::string& c) { return c == "train" || c == "bench" || c == "learner"; }
@@ -64,6 +65,7 @@ int main(int argc, char** argv) {
   if (command == "query") return btrl::cli::QueryCommand(args);
   if (command == "sql") return btrl::cli::SqlCommand(args);
   if (command == "db") return btrl::cli::DbCommand(args);
+  if (command == "report") return btrl::cli::ReportCommand(args);
   std::fprintf(stderr, "btrl: unknown command '%s'\n%s", command.c_str(), kUsage);
   return 2;
 }
