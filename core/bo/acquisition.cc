@@ -19,13 +19,13 @@ double VarianceFloor(const GaussianProcess& gp) {
 }  // namespace
 
 double LogExpectedImprovementAt(const GaussianProcess& gp, const Eigen::VectorXd& x, double best,
-                                double xi, Eigen::VectorXd* grad) {
+                                double xi_raw, Eigen::VectorXd* grad) {
   Eigen::VectorXd d_mean, d_var;
   const GpPosterior post = gp.PredictWithGradient(x, grad ? &d_mean : nullptr, grad ? &d_var : nullptr);
   const double floor = VarianceFloor(gp);
   const bool floored = post.variance <= floor;
   const double sd = std::sqrt(std::max(post.variance, floor));
-  const LogEiValue v = LogExpectedImprovement(post.mean, sd, best, xi);
+  const LogEiValue v = LogExpectedImprovement(post.mean, sd, best, xi_raw);
   if (grad) {
     *grad = v.d_mean * d_mean;
     if (!floored) *grad += (v.d_sd / (2.0 * sd)) * d_var;
@@ -70,7 +70,8 @@ AcquisitionResult MaximiseExpectedImprovement(const GaussianProcess& gp, double 
   const double floor = VarianceFloor(gp);
   std::vector<double> score(Q.cols());
   for (Eigen::Index j = 0; j < Q.cols(); ++j) {
-    score[j] = LogExpectedImprovement(mean(j), std::sqrt(std::max(var(j), floor)), best, options.xi).value;
+    score[j] = LogExpectedImprovement(mean(j), std::sqrt(std::max(var(j), floor)), best,
+                                      options.xi * gp.output_scale()).value;
   }
 
   AcquisitionResult out;
@@ -92,7 +93,7 @@ AcquisitionResult MaximiseExpectedImprovement(const GaussianProcess& gp, double 
   }
 
   const Eigen::VectorXd lo = Eigen::VectorXd::Zero(dim), hi = Eigen::VectorXd::Ones(dim);
-  const double xi = options.xi;
+  const double xi = options.xi * gp.output_scale();
   const BoxObjective negative_log_ei = [&gp, best, xi, &out](const Eigen::VectorXd& x,
                                                              Eigen::VectorXd* g) {
     ++out.evaluations;

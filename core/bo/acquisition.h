@@ -21,7 +21,8 @@
 namespace btrl::bo {
 
 struct AcquisitionOptions {
-  // EI margin in output units: improvement counts only beyond best + xi. 0 = plain EI.
+  // EI margin in standardised output units (multiplied by the GP's output scale): improvement counts
+  // only beyond best + xi * scale. 0 = plain EI; larger values explore more.
   double xi = 0.0;
   // Uniform candidates in the unit box, screened in one batch.
   int random_candidates = 512;
@@ -47,7 +48,8 @@ AcquisitionResult MaximiseExpectedImprovement(const GaussianProcess& gp, double 
                                               const AcquisitionOptions& options, Rng& rng);
 
 // log EI at a unit-box point and, when grad is not null, its gradient; what the optimiser climbs.
+// `xi_raw` is in output units.
 double LogExpectedImprovementAt(const GaussianProcess& gp, const Eigen::VectorXd& x, double best,
-                                double xi, Eigen::VectorXd* grad);
+                                double xi_raw, Eigen::VectorXd* grad);
 
 }  // namespace btrl::bo

@@ -71,8 +71,9 @@ StatusOr<BayesianOptimiser> BayesianOptimiser::Create(std::vector<BoDimension> d
   const GpFitOptions& g = options.gp;
   if (!(g.min_length_scale > 0 && g.min_length_scale <= g.max_length_scale && g.min_signal_variance > 0 &&
         g.min_signal_variance <= g.max_signal_variance && g.min_noise_variance > 0 &&
-        g.min_noise_variance <= g.max_noise_variance && g.random_restarts >= 0)) {
-    return InvalidArgumentError("BoOptions.gp: bounds must be positive with min <= max, restarts >= 0");
+        g.min_noise_variance <= g.max_noise_variance && g.random_restarts >= 0 && g.local_starts >= 1)) {
+    return InvalidArgumentError(
+        "BoOptions.gp: bounds must be positive with min <= max, random_restarts >= 0, local_starts >= 1");
   }
   return BayesianOptimiser(std::move(dims), options, rng);
 }

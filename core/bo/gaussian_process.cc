@@ -2,7 +2,9 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <algorithm>
 #include <limits>
+#include <numeric>
 #include <string>
 #include <vector>
 
@@ -124,7 +126,9 @@ Status GaussianProcess::Fit(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
         options.min_noise_variance > 0 && options.min_noise_variance <= options.max_noise_variance)) {
     return InvalidArgumentError("GpFitOptions: every bound must be positive with min <= max");
   }
-  if (options.random_restarts < 0) return InvalidArgumentError("GpFitOptions: random_restarts < 0");
+  if (options.random_restarts < 0 || options.local_starts < 1) {
+    return InvalidArgumentError("GpFitOptions: random_restarts must be >= 0 and local_starts >= 1");
+  }
   if (warm_start) BTRL_RETURN_IF_ERROR(ValidateHyperparameters(*warm_start));
 
   double mean, scale;
@@ -155,14 +159,24 @@ Status GaussianProcess::Fit(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
     starts.push_back(s);
   }
 
-  NegativeLogMarginalLikelihood nll(X, y_std);
+  NegativeLogMarginalLikelihood nll(X, y_std, options.length_scale_prior);
   const BoxObjective objective = [&nll](const Eigen::VectorXd& x, Eigen::VectorXd* g) {
     return nll(x, g);
   };
+  std::vector<double> screen(starts.size());
+  for (size_t i = 0; i < starts.size(); ++i) {
+    screen[i] = nll(starts[i], nullptr);
+    if (!std::isfinite(screen[i])) screen[i] = std::numeric_limits<double>::infinity();
+  }
+  std::vector<int> order(starts.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&screen](int a, int b) { return screen[a] < screen[b]; });
+  const size_t refined = std::min(order.size(), static_cast<size_t>(std::max(1, options.local_starts)));
+
   Eigen::VectorXd best;
   double best_value = std::numeric_limits<double>::infinity();
-  for (const Eigen::VectorXd& s : starts) {
-    const BoxMinimum m = MinimiseInBox(objective, s, lo, hi, options.minimiser);
+  for (size_t i = 0; i < refined; ++i) {
+    const BoxMinimum m = MinimiseInBox(objective, starts[order[i]], lo, hi, options.minimiser);
     if (std::isfinite(m.value) && m.value < best_value) {  // first best wins ties: deterministic
       best_value = m.value;
       best = m.x;

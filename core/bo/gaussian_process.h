@@ -8,8 +8,9 @@
 //   returned in the caller's output units. The standardisation is fixed when data are set or fitted
 //   and stays fixed across Append(), so that the Cholesky factor can be extended incrementally.
 // - Hyper-parameters (GpHyperparameters) are in unit-box input units and standardised output units.
-//   Fit() chooses them by maximising the log marginal likelihood, multi-start, in log-space within
-//   GpFitOptions' bounds; SetData() takes them as given.
+//   Fit() chooses them by maximising the log marginal likelihood (plus, by default, a weak Gamma
+//   prior on the length scales: GpFitOptions), multi-start, in log-space within GpFitOptions' bounds;
+//   SetData() takes them as given.
 // - The training covariance K + (noise + jitter) I is factorised with a Cholesky decomposition
 //   (Eigen LLT). Append() extends the factor by one row in O(n^2). A jitter is added to the diagonal
 //   only when the factorisation fails or a pivot is tiny (for example duplicate points with no noise);
@@ -26,6 +27,7 @@
 #include <Eigen/Core>
 
 #include "core/bo/box_minimiser.h"
+#include "core/bo/marginal_likelihood.h"
 #include "core/bo/matern52_kernel.h"
 #include "core/common/random.h"
 #include "core/common/status.h"
@@ -43,10 +45,20 @@ struct GpFitOptions {
   // BT rollout while keeping duplicate points factorisable without jitter.
   double min_noise_variance = 1e-6;
   double max_noise_variance = 1.0;
-  // Random starts (uniform in the log-space box) in addition to the warm start, when one is given,
-  // and the fixed default start (every length scale 0.3, s2 = 1, noise 1e-3, clamped to the bounds).
-  int random_restarts = 3;
-  // The local optimiser run from every start.
+  // Gamma(shape, rate) prior on each length scale, making the fit a maximum a posteriori (penalised
+  // marginal likelihood); shape 0 = none (pure maximum likelihood). Default Gamma(3, 6) (mode 1/3 of
+  // the box, GPyTorch/BoTorch's classic choice): with pure ML, points clustered around a local
+  // optimum drive some length scales to the upper bound (the dimension is then ignored) and more
+  // 6-D Hartmann runs stall (bo_bench seeds 1-6: 3 of 6 runs stall at a local optimum under ML, one
+  // of them 5.6% below the optimum; 2 of 6 stall at 3.6% with the prior).
+  LengthScalePrior length_scale_prior = {.shape = 3.0, .rate = 6.0};
+  // Candidate starts: the warm start, when one is given, the fixed default (every length scale 0.3,
+  // s2 = 1, noise 1e-3, clamped to the bounds) and this many uniform draws in the log-space box.
+  int random_restarts = 8;
+  // The candidates are screened by their likelihood (no gradient: about a quarter of the cost of an
+  // optimiser step) and the local optimiser runs from this many of the best (ties: earlier first).
+  int local_starts = 2;
+  // The local optimiser run from every selected start.
   BoxMinimiserOptions minimiser = {.max_iterations = 60, .relative_tolerance = 1e-9};
 };
 
@@ -86,8 +98,9 @@ class GaussianProcess {
   Status SetData(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const GpHyperparameters& hp);
 
   // Replaces the data and fits the hyper-parameters: multi-start maximisation of the log marginal
-  // likelihood. `warm_start`, when not null, is the first start (e.g. the previous fit). Random
-  // starts come from `rng` (advanced).
+  // likelihood (screened starts, then local optimisation from the best; see GpFitOptions).
+  // `warm_start`, when not null, is the first candidate (e.g. the previous fit). Random starts come
+  // from `rng` (advanced).
   Status Fit(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const GpFitOptions& options,
              Rng& rng, const GpHyperparameters* warm_start = nullptr);
 

@@ -134,6 +134,7 @@ TEST(GaussianProcessTest, FitFindsALocalMaximumOfTheMarginalLikelihood) {
   GaussianProcess gp(1);
   Rng rng(5);
   GpFitOptions o;
+  o.length_scale_prior = {};  // pure maximum likelihood, so LogMarginalLikelihood() is the objective
   ASSERT_TRUE(gp.Fit(X, y, o, rng).ok());
   EXPECT_EQ(gp.stats().fits, 1);
   const double best = gp.LogMarginalLikelihood();

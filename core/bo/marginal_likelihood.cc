@@ -16,8 +16,9 @@ constexpr double kLog2Pi = 1.83787706640934548356065947281123527972;
 }  // namespace
 
 NegativeLogMarginalLikelihood::NegativeLogMarginalLikelihood(const Eigen::MatrixXd& X,
-                                                             const Eigen::VectorXd& y)
-    : y_(y) {
+                                                             const Eigen::VectorXd& y,
+                                                             LengthScalePrior prior)
+    : y_(y), prior_(prior) {
   BTRL_CHECK(X.cols() == y.size()) << X.cols() << " points, " << y.size() << " outputs";
   const Eigen::Index n = X.cols();
   sq_diff_.resize(X.rows());
@@ -47,8 +48,12 @@ double NegativeLogMarginalLikelihood::operator()(const Eigen::VectorXd& log_para
   if (chol.jitter > 0) ++jittered_evaluations_;
   const Eigen::VectorXd diag = llt.matrixLLT().diagonal();
   const Eigen::VectorXd alpha = llt.solve(y_);
-  const double value =
-      0.5 * y_.dot(alpha) + diag.array().log().sum() + 0.5 * static_cast<double>(n) * kLog2Pi;
+  double value = 0.5 * y_.dot(alpha) + diag.array().log().sum() + 0.5 * static_cast<double>(n) * kLog2Pi;
+  if (prior_.shape > 0) {
+    for (int d = 0; d < dim; ++d) {
+      value += -(prior_.shape - 1) * log_params(d) + prior_.rate * hp.length_scales(d);
+    }
+  }
   if (!grad) return value;
 
   Eigen::MatrixXd W = Eigen::MatrixXd::Identity(n, n);
@@ -65,6 +70,9 @@ double NegativeLogMarginalLikelihood::operator()(const Eigen::VectorXd& log_para
   const double tr_w = W.trace();
   (*grad)(dim) = -0.5 * ((Wa * K.array()).sum() - hp.noise_variance * tr_w);
   (*grad)(dim + 1) = -0.5 * hp.noise_variance * tr_w;
+  if (prior_.shape > 0) {
+    for (int d = 0; d < dim; ++d) (*grad)(d) += -(prior_.shape - 1) + prior_.rate * hp.length_scales(d);
+  }
   return value;
 }
 

@@ -46,6 +46,30 @@ TEST(NegativeLogMarginalLikelihoodTest, GradientMatchesFiniteDifferences) {
   }
 }
 
+TEST(NegativeLogMarginalLikelihoodTest, ALengthScalePriorAddsItsNegativeLogDensityAndGradient) {
+  const Eigen::MatrixXd X = (Eigen::MatrixXd::Random(2, 8).array() + 1) / 2;
+  const Eigen::VectorXd y = Eigen::VectorXd::Random(8);
+  GpHyperparameters hp;
+  hp.length_scales = Eigen::Vector2d(0.25, 1.5);
+  hp.signal_variance = 1.1;
+  hp.noise_variance = 1e-3;
+  const Eigen::VectorXd p = hp.Pack();
+  NegativeLogMarginalLikelihood ml(X, y), map(X, y, {.shape = 3.0, .rate = 6.0});
+  // -log Gamma(l; 3, 6) up to a constant: -2 log l + 6 l, summed over the length scales.
+  const double penalty = (-2 * std::log(0.25) + 6 * 0.25) + (-2 * std::log(1.5) + 6 * 1.5);
+  EXPECT_NEAR(map(p, nullptr) - ml(p, nullptr), penalty, 1e-12);
+  Eigen::VectorXd g;
+  map(p, &g);
+  const double h = 1e-6;
+  for (int i = 0; i < 4; ++i) {
+    Eigen::VectorXd pp = p, pm = p;
+    pp(i) += h;
+    pm(i) -= h;
+    const double fd = (map(pp, nullptr) - map(pm, nullptr)) / (2 * h);
+    EXPECT_NEAR(g(i), fd, 1e-6 * std::max(1.0, std::abs(fd))) << "parameter " << i;
+  }
+}
+
 TEST(NegativeLogMarginalLikelihoodTest, ASingularCovarianceIsEvaluatedWithACountedJitter) {
   Eigen::MatrixXd X = Eigen::MatrixXd::Constant(1, 3, 0.5);  // three identical points, no noise
   NegativeLogMarginalLikelihood nll(X, Eigen::Vector3d(1, 2, 3));
