@@ -68,13 +68,7 @@ StatusOr<BayesianOptimiser> BayesianOptimiser::Create(std::vector<BoDimension> d
     return InvalidArgumentError(
         "BoOptions.acquisition: counts must be >= 0 with at least one candidate, and xi >= 0");
   }
-  const GpFitOptions& g = options.gp;
-  if (!(g.min_length_scale > 0 && g.min_length_scale <= g.max_length_scale && g.min_signal_variance > 0 &&
-        g.min_signal_variance <= g.max_signal_variance && g.min_noise_variance > 0 &&
-        g.min_noise_variance <= g.max_noise_variance && g.random_restarts >= 0 && g.local_starts >= 1)) {
-    return InvalidArgumentError(
-        "BoOptions.gp: bounds must be positive with min <= max, random_restarts >= 0, local_starts >= 1");
-  }
+  BTRL_RETURN_IF_ERROR(ValidateGpFitOptions(options.gp).WithContext("BoOptions.gp"));
   return BayesianOptimiser(std::move(dims), options, rng);
 }
 

@@ -154,6 +154,11 @@ TEST(BayesianOptimiserTest, RejectsBadBoundsAndOptions) {
   EXPECT_FALSE(BayesianOptimiser::Create(BraninDims(), o, Rng(1)).ok());
   o = {};
   o.gp.min_noise_variance = 0;
+  const Status noise = BayesianOptimiser::Create(BraninDims(), o, Rng(1)).status();
+  EXPECT_EQ(noise.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(noise.message().find("noise variance"), std::string::npos) << noise;
+  o = {};
+  o.gp.length_scale_prior.rate = -1;
   EXPECT_FALSE(BayesianOptimiser::Create(BraninDims(), o, Rng(1)).ok());
 }
 

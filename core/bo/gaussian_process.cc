@@ -1,8 +1,9 @@
 #include "core/bo/gaussian_process.h"
 
 #include <Eigen/Cholesky>
-#include <cmath>
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numeric>
 #include <string>
@@ -32,6 +33,27 @@ std::string Num(double v) {
 }
 
 }  // namespace
+
+Status ValidateGpFitOptions(const GpFitOptions& o) {
+  const auto range = [](const char* name, double lo, double hi) -> Status {
+    if (!(lo > 0 && lo <= hi && std::isfinite(hi))) {
+      return InvalidArgumentError(std::string("GpFitOptions: ") + name + " bounds [" + Num(lo) + ", " +
+                                  Num(hi) + "] must be positive and finite with min <= max");
+    }
+    return Status::Ok();
+  };
+  BTRL_RETURN_IF_ERROR(range("length scale", o.min_length_scale, o.max_length_scale));
+  BTRL_RETURN_IF_ERROR(range("signal variance", o.min_signal_variance, o.max_signal_variance));
+  BTRL_RETURN_IF_ERROR(range("noise variance", o.min_noise_variance, o.max_noise_variance));
+  if (o.random_restarts < 0 || o.local_starts < 1) {
+    return InvalidArgumentError("GpFitOptions: random_restarts must be >= 0 and local_starts >= 1");
+  }
+  if (!(o.length_scale_prior.shape >= 0 && o.length_scale_prior.rate >= 0) ||
+      !std::isfinite(o.length_scale_prior.shape) || !std::isfinite(o.length_scale_prior.rate)) {
+    return InvalidArgumentError("GpFitOptions: length_scale_prior shape and rate must be finite and >= 0");
+  }
+  return Status::Ok();
+}
 
 GaussianProcess::GaussianProcess(int dim) : dim_(dim) {
   BTRL_CHECK(dim >= 1) << "GaussianProcess needs dim >= 1, got " << dim;
@@ -121,14 +143,7 @@ Status GaussianProcess::SetData(const Eigen::MatrixXd& X, const Eigen::VectorXd&
 Status GaussianProcess::Fit(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
                             const GpFitOptions& options, Rng& rng, const GpHyperparameters* warm_start) {
   BTRL_RETURN_IF_ERROR(ValidateData(X, y));
-  if (!(options.min_length_scale > 0 && options.min_length_scale <= options.max_length_scale &&
-        options.min_signal_variance > 0 && options.min_signal_variance <= options.max_signal_variance &&
-        options.min_noise_variance > 0 && options.min_noise_variance <= options.max_noise_variance)) {
-    return InvalidArgumentError("GpFitOptions: every bound must be positive with min <= max");
-  }
-  if (options.random_restarts < 0 || options.local_starts < 1) {
-    return InvalidArgumentError("GpFitOptions: random_restarts must be >= 0 and local_starts >= 1");
-  }
+  BTRL_RETURN_IF_ERROR(ValidateGpFitOptions(options));
   if (warm_start) BTRL_RETURN_IF_ERROR(ValidateHyperparameters(*warm_start));
 
   double mean, scale;

@@ -62,6 +62,10 @@ struct GpFitOptions {
   BoxMinimiserOptions minimiser = {.max_iterations = 60, .relative_tolerance = 1e-9};
 };
 
+// OK when every bound is positive and finite with min <= max, random_restarts >= 0,
+// local_starts >= 1 and the prior's shape and rate are finite and >= 0; otherwise names the field.
+Status ValidateGpFitOptions(const GpFitOptions& options);
+
 // Counters since construction (never reset by SetData/Fit).
 struct GpStats {
   int fits = 0;                    // Fit() calls that succeeded
@@ -108,7 +112,8 @@ class GaussianProcess {
   // Needs size() >= 1 (SetData or Fit first), else FailedPrecondition.
   Status Append(const Eigen::VectorXd& x, double y);
 
-  // Log marginal likelihood of the standardised outputs under the current hyper-parameters.
+  // Log marginal likelihood of the standardised outputs under the current hyper-parameters (without
+  // the length-scale prior).
   double LogMarginalLikelihood() const;
 
   // Posterior at one point (dim values). Needs size() >= 1 (dies otherwise: a bug).
