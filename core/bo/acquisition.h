@@ -24,8 +24,9 @@ struct AcquisitionOptions {
   // EI margin in standardised output units (multiplied by the GP's output scale): improvement counts
   // only beyond best + xi * scale. 0 = plain EI; larger values explore more.
   double xi = 0.0;
-  // Uniform candidates in the unit box, screened in one batch.
-  int random_candidates = 512;
+  // Uniform candidates in the unit box, screened in one batch. (512 and 50 local iterations gave the
+  // same 6-D Hartmann results on bo_bench seeds 1-6 for ~25% more time.)
+  int random_candidates = 256;
   // Perturbations of the best observed points (standard deviations 0.005, 0.03, 0.15 in turn).
   int local_candidates = 128;
   // How many of the best observed points the perturbations are centred on.
@@ -33,7 +34,7 @@ struct AcquisitionOptions {
   // Candidates refined by the local optimiser (the best by log EI, plus the best local candidate).
   int local_starts = 5;
   // The local optimiser.
-  BoxMinimiserOptions minimiser = {.max_iterations = 50, .relative_tolerance = 1e-10};
+  BoxMinimiserOptions minimiser = {.max_iterations = 30, .relative_tolerance = 1e-10};
 };
 
 struct AcquisitionResult {
