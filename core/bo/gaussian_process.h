@@ -72,6 +72,7 @@ struct GpStats {
   int likelihood_evaluations = 0;  // marginal-likelihood (+ gradient) evaluations inside Fit()
   int likelihood_jitter_events = 0;  // ... of which needed a jitter to factorise
   int factorisations = 0;          // full Cholesky factorisations of the training covariance
+                                   // (each jitter retry counts)
   int appends = 0;                 // rank-one extensions of the factor by Append()
   int append_refactorisations = 0; // Append() calls whose new pivot was too small: refactorised
   int jitter_events = 0;           // factorisations that needed a jitter
