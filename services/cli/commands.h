@@ -20,6 +20,7 @@ int SweepCommand(const std::vector<std::string>& args);      // btrl sweep launc
 int SchedulerCommand(const std::vector<std::string>& args);  // btrl scheduler
 int LearnerCommand(const std::vector<std::string>& args);    // btrl learner (btrl-ml)
 int WorkerCommand(const std::vector<std::string>& args);     // btrl worker
+int BenchDdsCommand(const std::vector<std::string>& args);   // btrl bench-dds
 
 // Prints "btrl <command>: error: <message>" on stderr and returns `code`.
 int Fail(const std::string& command, const std::string& message, int code);

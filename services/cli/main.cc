@@ -23,7 +23,8 @@ constexpr const char* kUsage =
     "  sweep     launch | status | stop | resume a sweep on a running service\n"
     "  train     train one run in this process (task, method, training contexts, seed)\n"
     "  rollout   run one episode of a task for a context and a parameter vector theta\n"
-    "  bench     print the performance figures (SAC updates/s, rollouts, replay memory, DDS)\n"
+    "  bench     print the performance figures (SAC updates/s, rollouts, replay memory)\n"
+    "  bench-dds the DDS figures: transitions/s, action round trip, weight latency\n"
     "  config    validate a sweep config file and list the runs it expands into\n"
     "  query     results database: sweeps, runs, curves, evals, episodes, aggregates (read-only)\n"
     "  sql       one read-only SQL statement on a results database\n"
@@ -66,6 +67,7 @@ int main(int argc, char** argv) {
   if (command == "sql") return btrl::cli::SqlCommand(args);
   if (command == "db") return btrl::cli::DbCommand(args);
   if (command == "report") return btrl::cli::ReportCommand(args);
+  if (command == "bench-dds") return btrl::cli::BenchDdsCommand(args);
   std::fprintf(stderr, "btrl: unknown command '%s'\n%s", command.c_str(), kUsage);
   return 2;
 }

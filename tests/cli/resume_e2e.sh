@@ -25,10 +25,14 @@ while kill -0 "$pid" 2>/dev/null; do
         fail "a reader saw $eps episode rows with the newest checkpoint at $cp"
       fi
       queries=$((queries + 1))
-    elif ! grep -q "does not exist\|not a btrl results database\|no such table" "$T/q.err"; then
+    elif [ "$queries" -gt 0 ] || ! grep -q "does not exist\|not a btrl results database\|no such table" "$T/q.err"; then
+      # Only before the writer has created the schema may a query find no database; after the
+      # first successful read every failure counts.
       fail "a reader failed while the run wrote: $(cat "$T/q.err")"
     fi
-    "$BTRL" query curves --db "$T/straight.db" --format json >/dev/null 2>&1 || true
+    if [ "$queries" -gt 0 ] && ! "$BTRL" query curves --db "$T/straight.db" --format json >/dev/null 2>"$T/c.err"; then
+      fail "a curves reader failed while the run wrote: $(cat "$T/c.err")"
+    fi
   fi
   sleep 0.02
 done

@@ -3,6 +3,7 @@
 // state that does not match its checksum and its fixture contents) or rows of a half-committed
 // checkpoint, and the writer never fails (no SQLITE_BUSY).
 #include <gtest/gtest.h>
+#include <poll.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -23,14 +24,17 @@ namespace {
 constexpr int64_t kRowsPerCheckpoint = 300;
 constexpr size_t kState = 256 * 1024;
 
-// In a child: commits checkpoints for `seconds`. Exit 0 if every commit succeeded.
-int Write(const std::string& db, double seconds) {
+constexpr int kCheckpoints = 25;
+
+// In a child: commits kCheckpoints checkpoints, after each one waiting (up to 30 s) until the
+// reader has read the database since, so reads interleave with writes however fast either side
+// runs. Exit 0 if every commit succeeded.
+int Write(const std::string& db, int ack_fd) {
   auto store = ResultStore::Open(db);
   if (!store.ok()) return 4;
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
   int episode = 20;
   int64_t rows = kRowsPerCheckpoint;
-  while (std::chrono::steady_clock::now() < end) {
+  for (int k = 0; k < kCheckpoints; ++k) {
     const Status s =
         (*store)->CommitCheckpoint(1, FixtureCheckpoint(episode, episode + 20, rows, kRowsPerCheckpoint, kState));
     if (!s.ok()) {
@@ -39,6 +43,9 @@ int Write(const std::string& db, double seconds) {
     }
     episode += 20;
     rows += kRowsPerCheckpoint;
+    pollfd pfd{ack_fd, POLLIN, 0};
+    char b;
+    if (poll(&pfd, 1, 30000) != 1 || read(ack_fd, &b, 1) != 1) return 5;
   }
   return 0;
 }
@@ -60,11 +67,14 @@ TEST(ReaderWhileWritingTest, ReadersNeverSeeTornCheckpointsAndNeverStopTheWriter
   TempDir dir;
   const std::string db = dir.File("live.db");
   ASSERT_NO_FATAL_FAILURE(MakeFixtureRun(db, kRowsPerCheckpoint, kState, 1000000));
-  const int pid = ForkChild([&] { return Write(db, 4.0); });
+  int ack[2];
+  ASSERT_EQ(pipe(ack), 0);
+  const int pid = ForkChild([&] { return Write(db, ack[0]); });
 
   auto reader = ResultReader::Open(db);
   ASSERT_TRUE(reader.ok()) << reader.status();
   int reads = 0, queries = 0, last_episode = 0;
+  int64_t acked = 20;  // MakeFixtureRun's checkpoint
   auto next_query = std::chrono::steady_clock::now();
   std::optional<int> writer_exit;
   while (!(writer_exit = PollChild(pid)).has_value() || reads == 0) {
@@ -103,7 +113,12 @@ TEST(ReaderWhileWritingTest, ReadersNeverSeeTornCheckpointsAndNeverStopTheWriter
     ASSERT_TRUE(rows.ok()) << rows.status();
     ASSERT_TRUE(*rows == FixtureReplayRows(from, (*cp)->replay_rows - from));
     ++reads;
-    if (std::chrono::steady_clock::now() >= next_query) {
+    if (newest > acked) {  // the writer may go on
+      acked = newest;
+      const char b = 1;
+      ASSERT_EQ(write(ack[1], &b, 1), 1);
+    }
+    if (std::chrono::steady_clock::now() >= next_query || reads % 10 == 0) {
       std::string out;
       ASSERT_EQ(BtrlQuery(db, &out), 0) << out;
       ASSERT_EQ(out.rfind("[\n  {\"run_id\": 1,", 0), 0u) << out;
@@ -112,9 +127,9 @@ TEST(ReaderWhileWritingTest, ReadersNeverSeeTornCheckpointsAndNeverStopTheWriter
     }
   }
   EXPECT_EQ(*writer_exit, 0) << "the writer failed";
-  EXPECT_GT(last_episode, 20 * 20) << "the writer made progress";
-  EXPECT_GT(reads, 20);
-  EXPECT_GT(queries, 3);
+  EXPECT_EQ(last_episode, 20 + 20 * kCheckpoints) << "every checkpoint was seen";
+  EXPECT_GE(reads, kCheckpoints) << "at least one read after each commit";
+  EXPECT_GE(queries, 2);
   std::printf("%d reader loops and %d `btrl query` runs while the writer reached episode %d\n", reads,
               queries, last_episode);
 }
