@@ -17,6 +17,8 @@ set(BTRL_BT_SOURCES
   internal/decorator_nodes.cc
   internal/executor.cc
   internal/port_binder.cc
+  internal/script.cc
+  internal/script_nodes.cc
   internal/tree_compiler.cc
 )
 
@@ -36,15 +38,20 @@ if(BTRL_BUILD_TESTS)
   btrl_test(NAME bt_test
     SOURCES
       blackboard_test.cc
+      conditions_test.cc
       control_nodes_test.cc
+      corpus_test.cc
       decorator_nodes_test.cc
       deploy_trees_test.cc
+      documents_test.cc
       factory_test.cc
       hooks_test.cc
       port_test.cc
+      script_test.cc
       tick_allocation_test.cc
       tree_compiler_test.cc
       tree_instance_test.cc
+      v4_nodes_test.cc
     LIBS btrl_bt_testing btrl_bt
     LABELS unit)
   # Where deploy/trees is when the test runs outside ctest (ctest sets BTRL_SOURCE_DIR).
@@ -53,7 +60,7 @@ if(BTRL_BUILD_TESTS)
   # The parser fuzz test compiles the engine a second time, with ASan and UBSan.
   list(TRANSFORM BTRL_BT_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
   btrl_test(NAME bt_fuzz_test
-    SOURCES xml_fuzz_test.cc testing/fake_nodes.cc ${BTRL_BT_SOURCES}
+    SOURCES xml_fuzz_test.cc script_fuzz_test.cc testing/fake_nodes.cc ${BTRL_BT_SOURCES}
     LIBS btrl_common tinyxml2::tinyxml2
     LABELS fuzz
     TIMEOUT 120)

@@ -25,7 +25,11 @@ const internal::Slot* Blackboard::Find(std::string_view key) const {
 internal::Slot* Blackboard::FindOrAdd(std::string_view key, PortType type) {
   auto it = std::lower_bound(entries_.begin(), entries_.end(), key, KeyLess);
   if (it != entries_.end() && it->first == key) {
-    return TypeOf(it->second->value) == type ? it->second : nullptr;
+    internal::Slot* slot = it->second;
+    if (TypeOf(slot->value) == type) return slot;
+    if (!slot->dynamic) return nullptr;
+    slot->value = DefaultPortValue(type);
+    return slot;
   }
   extra_.push_back(internal::Slot{DefaultPortValue(type), false});
   entries_.insert(it, Entry(std::string(key), &extra_.back()));
@@ -60,6 +64,7 @@ Status Blackboard::SetFromString(std::string_view key, std::string_view text) {
   internal::Slot* slot = FindOrAdd(key, type);
   slot->value = std::move(value).value();  // same alternative: the value's address is kept
   slot->set = true;
+  ++slot->seq;
   return Status::Ok();
 }
 

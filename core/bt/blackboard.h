@@ -3,14 +3,16 @@
 //
 // Every entry that a port of the main tree uses (directly, or through SubTree remapping) exists
 // from instantiation on, with the type the ports agreed on at load time, and starts unset. Set() on
-// such an entry must use that type. Set() on a key no port uses
-// creates an entry of the given type, so a caller may keep its own values next to the tree's.
+// such an entry must use that type. Entries only scripts and the blackboard built-ins (Script,
+// SetBlackboard, ...) use take any type (Set<T> retypes them, as in BT.CPP). Set() on a key no node
+// uses creates an entry of the given type, so a caller may keep its own values next to the tree's.
 // SubTrees' isolated blackboards are not reachable from here, as in BT.CPP.
 //
 // Thread safety: like its TreeInstance (one thread at a time). Pointers returned by TryGet stay
 // valid for the instance's lifetime; the pointed-to value changes when the tree writes the entry.
 #pragma once
 
+#include <cstdint>
 #include <deque>
 #include <optional>
 #include <string>
@@ -32,6 +34,10 @@ class Executor;
 struct Slot {
   PortValue value;
   bool set = false;
+  uint32_t seq = 0;  // incremented by every write (WasEntryUpdated, SkipUnlessUpdated, ...)
+  // No port is bound to it (only scripts and the blackboard built-ins use it), so its type may
+  // change: Set<T> and := give it the written value's type, as BT.CPP's untyped entries.
+  bool dynamic = false;
 };
 
 }  // namespace internal
@@ -48,6 +54,7 @@ class Blackboard {
     if (slot == nullptr) return EntryTypeError(key, PortTypeOf<T>::value);
     std::get<T>(slot->value) = std::move(value);
     slot->set = true;
+    ++slot->seq;
     return Status::Ok();
   }
 

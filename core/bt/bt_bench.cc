@@ -1,5 +1,6 @@
 // bt_bench: ticks per second of a 10-node reactive tree in which every node is ticked on every
-// tick, and the cost of parsing and of instantiating a tree per episode. Not a test; run it pinned
+// tick, of a tree with a Script and two scripted pre-conditions, and the cost of parsing and of
+// instantiating a tree per episode. Not a test; run it pinned
 // to one core, e.g. `taskset -c 0 build/core/bt/bt_bench`.
 //
 //   ReactiveSequence
@@ -122,6 +123,18 @@ constexpr char kObstacleK3[] = R"xml(<root BTCPP_format="4">
   </BehaviorTree>
 </root>)xml";
 
+// Every node ticked every tick: a Script, a condition with _skipIf, an action with _failureIf.
+constexpr char kScripted[] = R"xml(<root BTCPP_format="4">
+  <BehaviorTree ID="Scripted">
+    <ReactiveSequence>
+      <Script code="y := x * 2 + 1"/>
+      <Above value="{x}" min="0.5" _skipIf="x &lt; 0"/>
+      <Step _failureIf="y &gt; 100 &amp;&amp; x &lt; 0"/>
+      <Hold/>
+    </ReactiveSequence>
+  </BehaviorTree>
+</root>)xml";
+
 using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::time_point a, Clock::time_point b) {
@@ -163,9 +176,31 @@ int Main() {
   std::printf("  ticks/s: median %.2f M, best %.2f M  (%.1f ns/tick, %.2f ns per node)\n",
               rates[3] / 1e6, rates.back() / 1e6, 1e9 / rates[3], 1e9 / rates[3] / 10);
 
+  {
+    auto scripted = Tree::FromText(kScripted, f, "scripted");
+    if (!scripted.ok()) Die(scripted.status());
+    auto inst = (*scripted)->Instantiate();
+    if (!inst.ok()) Die(inst.status());
+    if (Status s = (*inst)->blackboard().Set<double>("x", 1.0); !s.ok()) Die(s);
+    constexpr long kScriptTicks = 2'000'000;
+    std::vector<double> srates;
+    for (int round = 0; round < 5; ++round) {
+      const auto t0 = Clock::now();
+      for (long i = 0; i < kScriptTicks; ++i) {
+        if ((*inst)->Tick() != NodeStatus::kRunning) Die((*inst)->error());
+      }
+      srates.push_back(kScriptTicks / Seconds(t0, Clock::now()));
+    }
+    std::sort(srates.begin(), srates.end());
+    std::printf("scripted tree (Script + _skipIf + _failureIf, %d nodes): ticks/s: median %.2f M, "
+                "best %.2f M  (%.1f ns/tick)\n",
+                (*scripted)->node_count(), srates[2] / 1e6, srates.back() / 1e6, 1e9 / srates[2]);
+  }
+
   // Parsing and instantiation per episode.
   for (const auto& [name, xml] : {std::pair{"reactive10", kReactive10},
-                                  std::pair{"obstacle2d_k3", kObstacleK3}}) {
+                                  std::pair{"obstacle2d_k3", kObstacleK3},
+                                  std::pair{"scripted", kScripted}}) {
     constexpr int kParses = 2000;
     const auto p0 = Clock::now();
     std::shared_ptr<const Tree> parsed;

@@ -5,7 +5,11 @@
 
 #include <cstdlib>
 
+#include <fstream>
+#include <sstream>
+
 #include "core/bt/internal/builtin_nodes.h"
+#include "core/bt/internal/tree_compiler.h"
 
 namespace btrl::bt {
 namespace internal {
@@ -108,6 +112,44 @@ std::string Factory::TreeNodesModelXml() const {
   tinyxml2::XMLPrinter printer;
   doc.Print(&printer);
   return std::string(printer.CStr());
+}
+
+Status Factory::RegisterBehaviorTreeFromText(std::string xml, std::string source_name) {
+  BTRL_ASSIGN_OR_RETURN(std::vector<std::string> ids,
+                        internal::ListBehaviorTrees(xml, source_name));
+  for (const std::string& id : ids) {
+    for (const std::string& known : tree_ids_) {
+      if (known == id) {
+        return AlreadyExistsError(source_name + ": BehaviorTree \"" + id +
+                                  "\" is already registered");
+      }
+    }
+  }
+  documents_.push_back(std::make_shared<const Document>(Document{std::move(xml),
+                                                                 std::move(source_name)}));
+  tree_ids_.insert(tree_ids_.end(), ids.begin(), ids.end());
+  return Status::Ok();
+}
+
+Status Factory::RegisterBehaviorTreeFromFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return NotFoundError("cannot open behavior tree file " + path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return RegisterBehaviorTreeFromText(text.str(), path);
+}
+
+Status Factory::RegisterScriptingEnum(std::string name, int value) {
+  if (!IsValidId(name) || (name.front() >= '0' && name.front() <= '9') || name == "true" ||
+      name == "false") {
+    return InvalidArgumentError("invalid scripting enum name \"" + name + "\"");
+  }
+  auto [it, inserted] = enums_.emplace(name, value);
+  if (!inserted && it->second != value) {
+    return AlreadyExistsError("scripting enum \"" + name + "\" is already registered as " +
+                              std::to_string(it->second));
+  }
+  return Status::Ok();
 }
 
 }  // namespace btrl::bt

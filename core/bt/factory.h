@@ -21,6 +21,7 @@
 #include <concepts>
 #include <exception>
 #include <functional>
+#include <initializer_list>
 #include <map>
 #include <memory>
 #include <string>
@@ -135,6 +136,36 @@ class Factory {
   // describing the registered types and their ports, for Groot.
   std::string TreeNodesModelXml() const;
 
+  // BT.CPP's registerBehaviorTreeFromText / FromFile: the document's BehaviorTrees (and those of
+  // the files it <include>s, relative to the file) become available to every tree parsed with this
+  // factory, as SubTrees, and by ID through Tree::Create(factory, id). Fails (changing nothing)
+  // on malformed XML, an unreadable or cyclic include, or a tree ID already registered. Node IDs
+  // are checked when a tree is created, not here (a document may use nodes registered later).
+  Status RegisterBehaviorTreeFromText(std::string xml, std::string source_name = "<string>");
+  Status RegisterBehaviorTreeFromFile(const std::string& path);
+  // IDs of the registered BehaviorTrees, in registration order.
+  const std::vector<std::string>& RegisteredBehaviorTrees() const { return tree_ids_; }
+
+  // Names scripts may use for integer constants (BT.CPP's registerScriptingEnum). Fails when the
+  // name is not an identifier or is already registered with another value.
+  Status RegisterScriptingEnum(std::string name, int value);
+  // Every value of an enum type, e.g. RegisterScriptingEnums<Color>({{"RED", Color::kRed}, ...}).
+  template <class E>
+  Status RegisterScriptingEnums(std::initializer_list<std::pair<std::string, E>> values) {
+    static_assert(std::is_enum_v<E>, "RegisterScriptingEnums takes the values of an enum type");
+    for (const auto& [name, v] : values) {
+      BTRL_RETURN_IF_ERROR(RegisterScriptingEnum(name, static_cast<int>(v)));
+    }
+    return Status::Ok();
+  }
+  const std::map<std::string, int, std::less<>>& scripting_enums() const { return enums_; }
+
+  struct Document {
+    std::string text;
+    std::string source;  // file path (includes resolve against it) or a name
+  };
+  const std::vector<std::shared_ptr<const Document>>& documents() const { return documents_; }
+
  private:
   template <class T, class HostT>
   static NodeManifest MakeManifest(std::string id) {
@@ -150,6 +181,9 @@ class Factory {
   Status Add(NodeManifest manifest);
 
   std::map<std::string, std::shared_ptr<const NodeManifest>, std::less<>> manifests_;
+  std::vector<std::shared_ptr<const Document>> documents_;
+  std::vector<std::string> tree_ids_;
+  std::map<std::string, int, std::less<>> enums_;
 };
 
 }  // namespace btrl::bt

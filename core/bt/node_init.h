@@ -29,6 +29,7 @@ class Executor;
 struct PortAccess {
   void* value = nullptr;
   bool* set = nullptr;
+  uint32_t* seq = nullptr;
   NodeContext* ctx = nullptr;
   int port = -1;
 };
@@ -54,7 +55,7 @@ class NodeInit {
   ::btrl::bt::Output<T> Output(std::string_view port) const {
     const internal::PortAccess a = Bind(port, PortTypeOf<T>::value, /*write=*/true);
     if (a.value == nullptr) return {};
-    return ::btrl::bt::Output<T>(static_cast<T*>(a.value), a.set);
+    return ::btrl::bt::Output<T>(static_cast<T*>(a.value), a.set, a.seq);
   }
 
   // The instance's clock (InstanceOptions::clock, or the instance's own SteadyClock).

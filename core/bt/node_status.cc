@@ -8,6 +8,7 @@ const char* NodeStatusName(NodeStatus status) {
     case NodeStatus::kRunning: return "RUNNING";
     case NodeStatus::kSuccess: return "SUCCESS";
     case NodeStatus::kFailure: return "FAILURE";
+    case NodeStatus::kSkipped: return "SKIPPED";
   }
   return "UNKNOWN";
 }

@@ -1,5 +1,6 @@
-// NodeStatus: what a Behavior Tree node reports when ticked (BehaviorTree.CPP's NodeStatus without
-// SKIPPED, which btrl does not produce).
+// NodeStatus: what a Behavior Tree node reports when ticked (BehaviorTree.CPP v4's NodeStatus).
+// kSkipped comes only from the scripted pre-conditions (_skipIf, _while), RunOnce and
+// SkipUnlessUpdated: the node did not run, and its parent goes on as if it were not there.
 //
 // Thread safety: plain values.
 #pragma once
@@ -14,9 +15,10 @@ enum class NodeStatus : uint8_t {
   kRunning,  // started and not finished: tick it again
   kSuccess,
   kFailure,
+  kSkipped,  // the node was not executed; a skipped node stays idle
 };
 
-// "IDLE", "RUNNING", "SUCCESS", "FAILURE" (BT.CPP's spelling).
+// "IDLE", "RUNNING", "SUCCESS", "FAILURE", "SKIPPED" (BT.CPP's spelling).
 const char* NodeStatusName(NodeStatus status);
 
 // True for kSuccess and kFailure.

@@ -9,6 +9,7 @@
 // Thread safety: like the TreeInstance they belong to (one thread at a time).
 #pragma once
 
+#include <cstdint>
 #include <utility>
 
 #include "core/bt/port.h"
@@ -76,11 +77,13 @@ class Output {
     if (value_ == nullptr) return;
     *value_ = value;
     *set_ = true;
+    ++*seq_;
   }
   void Set(T&& value) const {
     if (value_ == nullptr) return;
     *value_ = std::move(value);
     *set_ = true;
+    ++*seq_;
   }
 
   bool connected() const { return value_ != nullptr; }
@@ -88,10 +91,11 @@ class Output {
  private:
   friend class NodeInit;
 
-  Output(T* value, bool* set) : value_(value), set_(set) {}
+  Output(T* value, bool* set, uint32_t* seq) : value_(value), set_(set), seq_(seq) {}
 
   T* value_ = nullptr;
   bool* set_ = nullptr;
+  uint32_t* seq_ = nullptr;
 };
 
 }  // namespace btrl::bt

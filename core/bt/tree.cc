@@ -16,20 +16,34 @@ Tree::Tree(std::unique_ptr<const internal::CompiledTree> compiled)
 Tree::~Tree() = default;
 
 StatusOr<std::shared_ptr<const Tree>> Tree::FromFile(const std::string& path, const Factory& f) {
+  return FromFile(path, f, "");
+}
+
+StatusOr<std::shared_ptr<const Tree>> Tree::Create(const Factory& f, const std::string& tree_id) {
+  if (f.documents().empty()) {
+    return NotFoundError("Tree::Create(\"" + tree_id + "\"): the factory has no registered "
+                         "BehaviorTree documents");
+  }
+  return FromText("", f, f.documents().front()->source, tree_id);
+}
+
+StatusOr<std::shared_ptr<const Tree>> Tree::FromFile(const std::string& path, const Factory& f,
+                                                     const std::string& tree_id) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return NotFoundError("cannot open behavior tree file " + path);
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) return DataLossError("cannot read behavior tree file " + path);
-  return FromText(text.str(), f, path);
+  return FromText(text.str(), f, path, tree_id);
 }
 
 StatusOr<std::shared_ptr<const Tree>> Tree::FromText(std::string_view xml, const Factory& f,
-                                                     std::string source_name) {
+                                                     std::string source_name,
+                                                     const std::string& tree_id) {
   try {
     internal::TreeCompiler compiler(f, std::move(source_name));
     BTRL_ASSIGN_OR_RETURN(std::unique_ptr<internal::CompiledTree> compiled,
-                          compiler.Compile(xml));
+                          compiler.Compile(xml, tree_id));
     return std::shared_ptr<const Tree>(new Tree(std::move(compiled)));
   } catch (const std::bad_alloc&) {
     return InternalError("out of memory while loading a behavior tree");

@@ -36,9 +36,17 @@ class Tree : public std::enable_shared_from_this<Tree> {
  public:
   // NotFound when the file cannot be read; otherwise as FromText with the path as source name.
   static StatusOr<std::shared_ptr<const Tree>> FromFile(const std::string& path, const Factory& f);
-  // `source_name` prefixes error messages ("<source_name>:<line>: ...").
+  // `source_name` prefixes error messages ("<source_name>:<line>: ...") and is the directory
+  // relative <include path="..."> resolve against. `tree_id` picks the BehaviorTree to execute;
+  // "" means the document's main_tree_to_execute, else its only tree. Trees registered in the
+  // factory (RegisterBehaviorTreeFromText) may be used as SubTrees.
   static StatusOr<std::shared_ptr<const Tree>> FromText(std::string_view xml, const Factory& f,
-                                                        std::string source_name = "<string>");
+                                                        std::string source_name = "<string>",
+                                                        const std::string& tree_id = "");
+  static StatusOr<std::shared_ptr<const Tree>> FromFile(const std::string& path, const Factory& f,
+                                                        const std::string& tree_id);
+  // BT.CPP's factory.createTree(id): the tree `tree_id` of the documents registered in `f`.
+  static StatusOr<std::shared_ptr<const Tree>> Create(const Factory& f, const std::string& tree_id);
 
   ~Tree();
   Tree(const Tree&) = delete;

@@ -87,7 +87,12 @@ TEST_F(TreeCompilerTest, RejectsAWrongDocumentStructure) {
   ExpectError("<tree/>", 1, "must be <root>");
   ExpectError("<root BTCPP_format=\"4\"/>", 1, "no <BehaviorTree>");
   ExpectError("<root>\n<Foo/>\n</root>", 2, "unexpected <Foo>");
-  ExpectError("<root>\n<BehaviorTree><AlwaysSuccess/></BehaviorTree>\n</root>", 2, "needs an ID");
+  ExpectError("<root>\n<BehaviorTree ID=\"\"><AlwaysSuccess/></BehaviorTree>\n</root>", 2,
+              "the ID is empty");
+  ExpectError("<root>\n<BehaviorTree ID=\"Sequence\"><AlwaysSuccess/></BehaviorTree>\n</root>", 2,
+              "is reserved");
+  ExpectError("<root>\n<BehaviorTree ID=\"a tree\"><AlwaysSuccess/></BehaviorTree>\n</root>", 2,
+              "is malformed");
   ExpectError(R"(<root>
 <BehaviorTree ID="A"><AlwaysSuccess/></BehaviorTree>
 <BehaviorTree ID="A"><AlwaysSuccess/></BehaviorTree>
@@ -161,8 +166,8 @@ TEST_F(TreeCompilerTest, DuplicateAttributeIsAnError) {
   ExpectError(MainTree(R"(<Move dx="0.1" dx="0.2" dz="0"/>)"), 3, "malformed XML");
 }
 
-TEST_F(TreeCompilerTest, ScriptedConditionsAreRejectedNotIgnored) {
-  ExpectError(MainTree(R"(<Cond _skipIf="x == 1"/>)"), 3, "'_skipIf'");
+TEST_F(TreeCompilerTest, MalformedScriptedConditionsNameTheColumn) {
+  ExpectError(MainTree(R"(<Cond _skipIf="x == "/>)"), 3, "Cond _skipIf=\"x == \": col 6");
 }
 
 // Writes an output and updates an inout port.
@@ -177,10 +182,12 @@ class Counter : public SyncActionNode {
   NodeStatus Run() override { return NodeStatus::kSuccess; }
 };
 
-TEST_F(TreeCompilerTest, OutputPortsMustBeBlackboardReferences) {
+TEST_F(TreeCompilerTest, OutputPortsMustBeBlackboardReferencesOrBareKeys) {
   ASSERT_TRUE(factory_.Register<Counter>("Counter").ok());
   ExpectError(MainTree(R"(<Counter n="3"/>)"), 3,
               "port 'n' of Counter is an inout port: its value must be a blackboard reference");
+  EXPECT_TRUE(Load(MainTree(R"(<Counter n="counter"/>)")).ok())
+      << "BT.CPP reads a bare output value as the key";
   ExpectError(MainTree(R"(<Counter n="{n}" out="1.5"/>)"), 3,
               "port 'out' of Counter is an output port");
   EXPECT_TRUE(Load(MainTree(R"(<Counter n="{n}"/>)")).ok()) << "an output may stay unconnected";

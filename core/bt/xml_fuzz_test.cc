@@ -49,7 +49,7 @@ std::string SourceDir() {
 
 std::vector<std::string> LoadSeeds() {
   std::vector<std::string> seeds;
-  for (const char* dir : {"/deploy/trees", "/tests/data/bt/fuzz_seeds"}) {
+  for (const char* dir : {"/deploy/trees", "/tests/data/bt/fuzz_seeds", "/tests/data/bt_corpus"}) {
     for (const auto& entry : std::filesystem::directory_iterator(SourceDir() + dir)) {
       if (entry.path().extension() != ".xml") continue;
       std::ifstream in(entry.path());
@@ -185,7 +185,9 @@ class Mutator {
         "", "{", "}", "{}", "{=}", "{@}", "{@x}", "{_p}", "{dx}", "{goal}", "learn(", "learn()",
         "learn(1,0)", "learn(-1, 1)", "learn(nan, 1)", "learn(0, 1e308)", "learn(-1,1,2)",
         "nan", "inf", "-inf", "1e999", "-1", "-2", "0", "3", "2147483648", "abc", "1;2;x", ";",
-        "1.0;0.05", "true", "MainTree", "Approach", "SubTree", "4", "3", "&amp;", "&#0;"};
+        "1.0;0.05", "true", "MainTree", "Approach", "SubTree", "4", "3", "&amp;", "&#0;",
+        "x := 1", "x = x + 1", "x &gt; 2 ? 'a' : 'b'", "@x := x .. 'y'", "!x", "(((", "1 / 0",
+        "SUCCESS", "SKIPPED", "a;b;c", "1;2;3", "goal", "@goal"};
     std::string value = Pick(kValues);
     if (rng_.UniformInt(8) == 0) value = std::string(1 + rng_.UniformInt(5000), 'x');
     if (rng_.UniformInt(8) == 0) value = std::to_string(rng_.Uniform(-1e6, 1e6));
@@ -238,7 +240,11 @@ class Mutator {
         "KeepRunningUntilFailure", "Timeout", "Delay", "AlwaysSuccess", "AlwaysFailure",
         "SubTree", "Action", "Condition", "Control", "Decorator", "BehaviorTree", "root",
         "TreeNodesModel", "include", "Cond", "Sync", "Act", "Move", "MoveRelative", "MoveTo",
-        "NotColliding", "Unknown"};
+        "NotColliding", "Unknown", "Script", "ScriptCondition", "SetBlackboard",
+        "UnsetBlackboard", "Sleep", "WasEntryUpdated", "AsyncSequence", "AsyncFallback",
+        "ParallelAll", "IfThenElse", "WhileDoElse", "TryCatch", "Switch2", "Switch3", "RunOnce",
+        "Precondition", "LoopInt", "LoopDouble", "LoopString", "SkipUnlessUpdated",
+        "WaitValueUpdate"};
     size_t b, e, ne, c;
     if (!ElementSpan(s, &b, &e, &ne, &c)) return;
     const std::string name = Pick(kNames);

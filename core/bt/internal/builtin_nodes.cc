@@ -10,7 +10,20 @@ NodeCategory CategoryOf(NodeKind kind) {
     case NodeKind::kSyncAction:
     case NodeKind::kStatefulAction:
     case NodeKind::kAlwaysSuccess:
-    case NodeKind::kAlwaysFailure: return NodeCategory::kAction;
+    case NodeKind::kAlwaysFailure:
+    case NodeKind::kScript:
+    case NodeKind::kSetBlackboard:
+    case NodeKind::kUnsetBlackboard:
+    case NodeKind::kSleep: return NodeCategory::kAction;
+    case NodeKind::kScriptCondition:
+    case NodeKind::kWasEntryUpdated: return NodeCategory::kCondition;
+    case NodeKind::kAsyncSequence:
+    case NodeKind::kAsyncFallback:
+    case NodeKind::kParallelAll:
+    case NodeKind::kIfThenElse:
+    case NodeKind::kWhileDoElse:
+    case NodeKind::kTryCatch:
+    case NodeKind::kSwitch:
     case NodeKind::kSequence:
     case NodeKind::kSequenceWithMemory:
     case NodeKind::kReactiveSequence:
@@ -66,6 +79,36 @@ const std::vector<BuiltinNode>& Builtins() {
       {"Delay",
        NodeKind::kDelay,
        {InputPort<int>("delay_msec", "wait this long before ticking the child [ms]")}},
+      {"Script", NodeKind::kScript, {}, {"code"}},
+      {"ScriptCondition", NodeKind::kScriptCondition, {}, {"code"}},
+      {"SetBlackboard", NodeKind::kSetBlackboard, {}, {"value", "output_key"}},
+      {"UnsetBlackboard", NodeKind::kUnsetBlackboard, {}, {"key"}},
+      {"Sleep", NodeKind::kSleep, {InputPort<int>("msec", "how long to sleep [ms]")}},
+      {"WasEntryUpdated", NodeKind::kWasEntryUpdated, {}, {"entry"}},
+      {"AsyncSequence", NodeKind::kAsyncSequence, {}},
+      {"AsyncFallback", NodeKind::kAsyncFallback, {}},
+      {"ParallelAll",
+       NodeKind::kParallelAll,
+       {InputPort<int>("max_failures", 1,
+                       "failures that make it fail; negative: children + value + 1")}},
+      {"IfThenElse", NodeKind::kIfThenElse, {}, {}, 2, 3},
+      {"WhileDoElse", NodeKind::kWhileDoElse, {}, {}, 2, 3},
+      {"TryCatch", NodeKind::kTryCatch, {}, {"catch_on_halt"}, 2, -1},
+      {"Switch2", NodeKind::kSwitch, {}, {"variable", "case_1", "case_2"}, 3, 3},
+      {"Switch3", NodeKind::kSwitch, {}, {"variable", "case_1", "case_2", "case_3"}, 4, 4},
+      {"Switch4", NodeKind::kSwitch, {}, {"variable", "case_1", "case_2", "case_3", "case_4"}, 5, 5},
+      {"Switch5", NodeKind::kSwitch, {},
+       {"variable", "case_1", "case_2", "case_3", "case_4", "case_5"}, 6, 6},
+      {"Switch6", NodeKind::kSwitch, {},
+       {"variable", "case_1", "case_2", "case_3", "case_4", "case_5", "case_6"}, 7, 7},
+      {"RunOnce", NodeKind::kRunOnce, {}, {"then_skip"}},
+      {"Precondition", NodeKind::kPrecondition, {}, {"if", "else"}},
+      {"LoopInt", NodeKind::kLoop, {}, {"queue", "if_empty", "value"}},
+      {"LoopBool", NodeKind::kLoop, {}, {"queue", "if_empty", "value"}},
+      {"LoopDouble", NodeKind::kLoop, {}, {"queue", "if_empty", "value"}},
+      {"LoopString", NodeKind::kLoop, {}, {"queue", "if_empty", "value"}},
+      {"SkipUnlessUpdated", NodeKind::kSkipUnlessUpdated, {}, {"entry"}},
+      {"WaitValueUpdate", NodeKind::kWaitValueUpdate, {}, {"entry"}},
   };
   return kBuiltins;
 }
@@ -118,6 +161,15 @@ Status CheckBuiltinArgs(NodeKind kind, int arg0, int arg1, int num_children) {
       return Status::Ok();
     case NodeKind::kDelay:
       if (arg0 < 0) return InvalidArgumentError("delay_msec must be >= 0");
+      return Status::Ok();
+    case NodeKind::kSleep:
+      if (arg0 < 0) return InvalidArgumentError("msec must be >= 0");
+      return Status::Ok();
+    case NodeKind::kParallelAll:
+      if (ParallelThreshold(arg0, num_children) > num_children) {
+        return InvalidArgumentError("max_failures " + std::to_string(arg0) + " exceeds the " +
+                                    std::to_string(num_children) + " children: it can never fail");
+      }
       return Status::Ok();
     default:
       return Status::Ok();

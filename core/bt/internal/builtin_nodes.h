@@ -17,7 +17,11 @@ namespace btrl::bt::internal {
 struct BuiltinNode {
   std::string_view id;
   NodeKind kind;
-  PortList ports;
+  PortList ports;  // bound by the PortBinder (literals or blackboard entries of these types)
+  // Attributes the TreeCompiler reads itself (scripts, entry names, queues, literal statuses).
+  std::vector<std::string_view> raw = {};
+  int min_children = -1;  // -1: the category's rule (leaves 0, decorators 1, controls >= 1)
+  int max_children = -1;
 };
 
 const std::vector<BuiltinNode>& Builtins();

@@ -16,7 +16,7 @@ NodeStatus Executor::TickMapped(RtNode& n, NodeStatus on_success, NodeStatus on_
   n.status = NodeStatus::kRunning;
   const int32_t child = n.children[0];
   const NodeStatus s = Tick(child);
-  if (s == NodeStatus::kRunning) return s;
+  if (s == NodeStatus::kRunning || s == NodeStatus::kSkipped) return s;
   HaltChild(child);
   return s == NodeStatus::kSuccess ? on_success : on_failure;
 }
@@ -42,6 +42,7 @@ NodeStatus Executor::TickLoop(RtNode& n, int32_t i, NodeStatus finish) {
     const NodeStatus s = Tick(child);
     if (fatal_) [[unlikely]] return NodeStatus::kFailure;
     if (s == NodeStatus::kRunning) return s;
+    if (s == NodeStatus::kSkipped) return s;  // the count is kept (BT.CPP)
     HaltChild(child);
     if (s == finish) {
       n.idx = 0;

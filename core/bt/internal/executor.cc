@@ -50,7 +50,10 @@ Status Executor::Build() {
     } else {
       slots_.push_back(Slot{DefaultPortValue(def.type), false});
     }
+    slots_.back().dynamic = !def.port_typed;
   }
+  declared_.reserve(ct_.slots.size());
+  for (const SlotDef& def : ct_.slots) declared_.push_back(def.declared ? 1 : 0);
   learn_ = ct_.learn_initial;
   contexts_.resize(n);
   nodes_.resize(n);
@@ -65,11 +68,12 @@ Status Executor::Build() {
     r.num_children = static_cast<int32_t>(d.children.size());
     r.children = d.children.data();
     r.an_index = d.an_index;
+    r.cond = d.conditions;
     const NodeInit init(this, static_cast<int>(i));
     if (d.manifest != nullptr) {
       auto leaf = d.manifest->build(init, host_, *d.manifest);
       if (!leaf.ok()) {
-        return Status(leaf.status().code(), ct_.Where(d.line) + leaf.status().message());
+        return Status(leaf.status().code(), ct_.Where(d) + leaf.status().message());
       }
       r.leaf = leaf->get();
       leaves_.push_back(std::move(leaf).value());
@@ -91,7 +95,7 @@ PortAccess Executor::Bind(int node, std::string_view port, PortType type, bool w
   const PortList& ports = *d.ports;
   auto fail = [&](const std::string& why) {
     if (init_error_.ok()) {
-      init_error_ = InvalidArgumentError(ct_.Where(d.line) + "node " + d.id + " asks for port '" +
+      init_error_ = InvalidArgumentError(ct_.Where(d) + "node " + d.id + " asks for port '" +
                                          std::string(port) + "' " + why);
     }
     return PortAccess{};
@@ -116,12 +120,13 @@ PortAccess Executor::Bind(int node, std::string_view port, PortType type, bool w
     case PortBinding::Kind::kLiteral:
       // Literals live in the shared, immutable tree; only Input handles (read-only) reach here.
       return PortAccess{ValueAddress(const_cast<PortValue&>(ct_.literals[b.index])),
-                        const_cast<bool*>(always), &contexts_[node], static_cast<int>(k)};
+                        const_cast<bool*>(always), nullptr, &contexts_[node], static_cast<int>(k)};
     case PortBinding::Kind::kLearnable:
-      return PortAccess{&learn_[b.index], const_cast<bool*>(always), &contexts_[node],
+      return PortAccess{&learn_[b.index], const_cast<bool*>(always), nullptr, &contexts_[node],
                         static_cast<int>(k)};
     case PortBinding::Kind::kBlackboard:
       return PortAccess{ValueAddress(slots_[b.index].value), &slots_[b.index].set,
+                        &slots_[b.index].seq,
                         &contexts_[node], static_cast<int>(k)};
   }
   return PortAccess{};
@@ -129,7 +134,7 @@ PortAccess Executor::Bind(int node, std::string_view port, PortType type, bool w
 
 std::string Executor::Describe(int32_t i) const {
   const CompiledNode& d = ct_.nodes[i];
-  std::string s = ct_.Where(d.line) + "node " + d.id;
+  std::string s = ct_.Where(d) + "node " + d.id;
   if (d.name != d.id) s += " '" + d.name + "'";
   return s + " (" + d.path + ")";
 }
@@ -191,6 +196,12 @@ void Executor::SafeHalt() {
 
 NodeStatus Executor::Tick(int32_t i) {
   RtNode& n = nodes_[i];
+  // Nodes without scripted conditions pay this one test.
+  if (n.cond >= 0) [[unlikely]] return TickConditioned(n, i);
+  return Dispatch(n, i);
+}
+
+NodeStatus Executor::Dispatch(RtNode& n, int32_t i) {
   current_ = i;
   NodeStatus s;
   switch (n.kind) {
@@ -220,11 +231,106 @@ NodeStatus Executor::Tick(int32_t i) {
     case NodeKind::kTimeout: s = TickTimeout(n, i); break;
     case NodeKind::kDelay: s = TickDelay(n, i); break;
     case NodeKind::kSubTree: s = TickSubTree(n); break;
+    case NodeKind::kScript: s = TickScript(i); break;
+    case NodeKind::kScriptCondition: s = TickScriptCondition(i); break;
+    case NodeKind::kSetBlackboard: s = TickSetBlackboard(i); break;
+    case NodeKind::kUnsetBlackboard: s = TickUnsetBlackboard(i); break;
+    case NodeKind::kSleep: s = TickSleep(n, i); break;
+    case NodeKind::kWasEntryUpdated: s = TickWasEntryUpdated(n, i); break;
+    case NodeKind::kAsyncSequence: s = TickAsync(n, NodeStatus::kFailure); break;
+    case NodeKind::kAsyncFallback: s = TickAsync(n, NodeStatus::kSuccess); break;
+    case NodeKind::kParallelAll: s = TickParallelAll(n, i); break;
+    case NodeKind::kIfThenElse: s = TickIfThenElse(n); break;
+    case NodeKind::kWhileDoElse: s = TickWhileDoElse(n); break;
+    case NodeKind::kTryCatch: s = TickTryCatch(n); break;
+    case NodeKind::kSwitch: s = TickSwitch(n, i); break;
+    case NodeKind::kRunOnce: s = TickRunOnce(n, i); break;
+    case NodeKind::kPrecondition: s = TickPrecondition(n, i); break;
+    case NodeKind::kLoop: s = TickQueueLoop(n, i); break;
+    case NodeKind::kSkipUnlessUpdated: s = TickEntryUpdated(n, i, NodeStatus::kSkipped); break;
+    case NodeKind::kWaitValueUpdate: s = TickEntryUpdated(n, i, NodeStatus::kRunning); break;
     default: s = NodeStatus::kFailure; break;
   }
   // After a fatal error, keep the RUNNING marks control nodes set on entry, so that the halt that
-  // follows reaches every running descendant.
-  if (!fatal_) [[likely]] n.status = s;
+  // follows reaches every running descendant. A skipped node stays idle (BT.CPP).
+  if (!fatal_) [[likely]] n.status = s == NodeStatus::kSkipped ? NodeStatus::kIdle : s;
+  return s;
+}
+
+bool Executor::RunScript(int32_t i, int32_t k, ScriptValue* result) {
+  const Status s = EvalScript(ct_.scripts[k], Env(), result);
+  if (s.ok()) [[likely]] return true;
+  RecordError(InvalidArgumentError(Describe(i) + ": " + s.message()));
+  return false;
+}
+
+bool Executor::ScriptIsTrue(int32_t i, int32_t k, bool* truth) {
+  ScriptValue v;
+  if (!RunScript(i, k, &v)) return false;
+  auto t = ScriptTruth(v);
+  if (!t.ok()) {
+    RecordError(InvalidArgumentError(Describe(i) + ": script \"" + ct_.scripts[k].text +
+                                     "\": " + t.status().message()));
+    return false;
+  }
+  *truth = *t;
+  return true;
+}
+
+// BT.CPP's executeTick with scripts: the pre-conditions, in the order _failureIf, _successIf,
+// _skipIf, _while, are checked when the node is idle (and _while also while it runs: false halts
+// it and skips it); the first that decides replaces the tick. After a tick that finished
+// (SUCCESS / FAILURE, also one decided by a pre-condition), _onSuccess or _onFailure, then _post.
+// A script that fails to evaluate fails the node (and is recorded in error()).
+NodeStatus Executor::TickConditioned(RtNode& n, int32_t i) {
+  const NodeConditions& c = ct_.conditions[n.cond];
+  NodeStatus s = NodeStatus::kIdle;
+  bool decided = false;
+  for (int k = 0; k < NodeConditions::kNumPre && !decided; ++k) {
+    if (c.pre[k] < 0) continue;
+    bool truth = false;
+    if (n.status == NodeStatus::kIdle) {
+      if (!ScriptIsTrue(i, c.pre[k], &truth)) {
+        s = NodeStatus::kFailure;
+        decided = true;
+      } else if (truth && k == NodeConditions::kFailureIf) {
+        s = NodeStatus::kFailure;
+        decided = true;
+      } else if (truth && k == NodeConditions::kSuccessIf) {
+        s = NodeStatus::kSuccess;
+        decided = true;
+      } else if (truth && k == NodeConditions::kSkipIf) {
+        s = NodeStatus::kSkipped;
+        decided = true;
+      } else if (!truth && k == NodeConditions::kWhile) {
+        s = NodeStatus::kSkipped;
+        decided = true;
+      }
+    } else if (n.status == NodeStatus::kRunning && k == NodeConditions::kWhile) {
+      if (!ScriptIsTrue(i, c.pre[k], &truth)) {
+        HaltChild(i);
+        s = NodeStatus::kFailure;
+        decided = true;
+      } else if (!truth) {
+        HaltChild(i);
+        s = NodeStatus::kSkipped;
+        decided = true;
+      }
+    }
+  }
+  if (decided) {
+    current_ = i;
+    if (!fatal_) n.status = s == NodeStatus::kSkipped ? NodeStatus::kIdle : s;
+  } else {
+    s = Dispatch(n, i);
+  }
+  if (IsCompleted(s) && !fatal_) {
+    ScriptValue ignored;
+    const int32_t on = c.post[s == NodeStatus::kSuccess ? NodeConditions::kOnSuccess
+                                                         : NodeConditions::kOnFailure];
+    if (on >= 0) RunScript(i, on, &ignored);
+    if (c.post[NodeConditions::kPost] >= 0) RunScript(i, c.post[NodeConditions::kPost], &ignored);
+  }
   return s;
 }
 
@@ -377,13 +483,20 @@ void Executor::HaltNode(int32_t i) {
       break;
     case NodeCategory::kControl:
     case NodeCategory::kDecorator:
+      if (n.kind == NodeKind::kTryCatch) HaltTryCatch(n, i);
       ResetChildren(n);
       // SequenceWithMemory keeps its place when halted (BT.CPP leaves current_child_idx_).
       if (n.kind != NodeKind::kSequenceWithMemory) n.idx = 0;
       n.aux = 0;
       break;
   }
+  const bool was_running = n.status == NodeStatus::kRunning;
   n.status = NodeStatus::kIdle;
+  if (n.cond >= 0 && was_running) [[unlikely]] {
+    const int32_t on_halted = ct_.conditions[n.cond].post[NodeConditions::kOnHalted];
+    ScriptValue ignored;
+    if (on_halted >= 0) RunScript(i, on_halted, &ignored);
+  }
 }
 
 }  // namespace internal

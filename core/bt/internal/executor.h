@@ -56,6 +56,10 @@ struct RtNode {
   int32_t idx = 0;
   int32_t aux = 0;
   int32_t an_index = 0;
+  int32_t cond = -1;  // CompiledNode::conditions: -1 for nodes without _failureIf ... _post
+  // Start time in microseconds (Timeout, Delay, Sleep); the entry sequence number last seen
+  // (WasEntryUpdated, SkipUnlessUpdated, WaitValueUpdate); RunOnce: 0, else 1 + its result.
+  // Not reset by a halt.
   int64_t t0 = 0;
   LeafNode* leaf = nullptr;
   Input<int> arg0;  // Parallel success_count, num_attempts, num_cycles, msec, delay_msec
@@ -87,6 +91,13 @@ class Executor {
 
   // executor.cc: dispatch, leaves, halting, errors.
   NodeStatus Tick(int32_t i);
+  NodeStatus Dispatch(RtNode& n, int32_t i);
+  // A node with scripted pre/post conditions (BT.CPP's checkPreConditions / checkPostConditions).
+  NodeStatus TickConditioned(RtNode& n, int32_t i);
+  // Runs script `k` for node i; false (and an error recorded) when it fails.
+  bool RunScript(int32_t i, int32_t k, ScriptValue* result);
+  // As RunScript, then the value as a condition.
+  bool ScriptIsTrue(int32_t i, int32_t k, bool* truth);
   void HaltNode(int32_t i);
   // BT.CPP's haltChild: halt it if running, then mark it idle.
   void HaltChild(int32_t i);
@@ -107,8 +118,31 @@ class Executor {
   void Fail(Status s);  // fatal: the tick stops
   std::string Describe(int32_t i) const;
 
+  // script_nodes.cc: Script, ScriptCondition, SetBlackboard, UnsetBlackboard, Sleep,
+  // WasEntryUpdated, Precondition, Loop*, SkipUnlessUpdated, WaitValueUpdate, RunOnce.
+  NodeStatus TickScript(int32_t i);
+  NodeStatus TickScriptCondition(int32_t i);
+  NodeStatus TickSetBlackboard(int32_t i);
+  NodeStatus TickUnsetBlackboard(int32_t i);
+  NodeStatus TickSleep(RtNode& n, int32_t i);
+  NodeStatus TickWasEntryUpdated(RtNode& n, int32_t i);
+  NodeStatus TickPrecondition(RtNode& n, int32_t i);
+  NodeStatus TickQueueLoop(RtNode& n, int32_t i);
+  NodeStatus TickEntryUpdated(RtNode& n, int32_t i, NodeStatus if_not_updated);
+  NodeStatus TickRunOnce(RtNode& n, int32_t i);
+  // True when entry `slot` was written since node n last looked (and remembers it).
+  bool EntryUpdated(RtNode& n, int32_t slot);
+  ScriptEnv Env() { return ScriptEnv{slots_.data(), &declared_, nullptr}; }
+
   // control_nodes.cc
   NodeStatus TickSequential(RtNode& n, NodeStatus stop_on);  // Sequence, Fallback
+  NodeStatus TickAsync(RtNode& n, NodeStatus stop_on);       // AsyncSequence, AsyncFallback
+  NodeStatus TickParallelAll(RtNode& n, int32_t i);
+  NodeStatus TickIfThenElse(RtNode& n);
+  NodeStatus TickWhileDoElse(RtNode& n);
+  NodeStatus TickTryCatch(RtNode& n);
+  NodeStatus TickSwitch(RtNode& n, int32_t i);
+  void HaltTryCatch(RtNode& n, int32_t i);
   NodeStatus TickSequenceWithMemory(RtNode& n);
   NodeStatus TickReactive(RtNode& n, NodeStatus stop_on);  // ReactiveSequence, ReactiveFallback
   NodeStatus TickParallel(RtNode& n, int32_t i);
@@ -134,6 +168,7 @@ class Executor {
 
   std::vector<RtNode> nodes_;
   std::vector<Slot> slots_;
+  std::vector<uint8_t> declared_;  // per slot: a port or := names it (ScriptEnv::declared)
   std::vector<double> learn_;
   std::vector<NodeContext> contexts_;
   Blackboard blackboard_;

@@ -58,7 +58,21 @@ std::string PortNames(const PortList& ports) {
   return s;
 }
 
+bool IsKeyName(std::string_view s) {
+  if (s.empty() || (s.front() >= '0' && s.front() <= '9')) return false;
+  for (char c : s) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '@';
+    if (!ok) return false;
+  }
+  return true;
+}
+
 }  // namespace
+
+int PortBinder::ResolveKey(int scope, std::string_view key, bool root) {
+  return ResolveSlot(root ? kRootScope : scope, std::string(key));
+}
 
 bool ParseBlackboardRef(std::string_view value, std::string* key, bool* root) {
   const std::string_view t = Trim(value);
@@ -151,6 +165,7 @@ int PortBinder::ResolveSlot(int scope, std::string key) {
 
 Status PortBinder::TypeSlot(int slot, PortType type, int line, const std::string& user) {
   SlotDef& def = out_->slots[slot];
+  def.port_typed = true;
   if (!def.typed) {
     def.typed = true;
     def.type = type;
@@ -231,10 +246,15 @@ Status PortBinder::BindValue(CompiledNode* node, size_t port, std::string_view v
     if (key.empty()) return Error(node->line, user + ": empty blackboard key {}");
     const int slot = ResolveSlot(root ? kRootScope : scope, key);
     BTRL_RETURN_IF_ERROR(TypeSlot(slot, p.type(), node->line, user));
+    out_->slots[slot].declared = true;
     node->bindings[port] = {PortBinding::Kind::kBlackboard, slot, std::string(Trim(value))};
     return Status::Ok();
   }
   if (LooksLikeLearn(value)) return BindLearnable(node, port, value, components);
+  if (p.direction() != PortDirection::kInput && IsKeyName(Trim(value))) {
+    // BT.CPP reads an output port's bare value as the key: output_key="goal" is {goal}.
+    return BindValue(node, port, "{" + std::string(Trim(value)) + "}", scope, components);
+  }
   if (p.direction() != PortDirection::kInput) {
     return Error(node->line, user + " is an " + PortDirectionName(p.direction()) +
                                  " port: its value must be a blackboard reference such as {key}, "

@@ -51,6 +51,13 @@ class PortBinder {
   // Types the entries no port used (std::string), fills root_keys and the ParameterSpace.
   void Finish();
 
+  // The slot of blackboard entry `key` as seen from `scope` (`root`: the root blackboard's),
+  // created when new; its type is left as it is (scripts and SetBlackboard adapt to it).
+  int ResolveKey(int scope, std::string_view key, bool root);
+
+  // Fixes or checks the type of a slot for a port; `user` names the port for messages.
+  Status TypeSlot(int slot, PortType type, int line, const std::string& user);
+
  private:
   struct Remap {
     std::string target;
@@ -69,8 +76,6 @@ class PortBinder {
                        std::vector<ParamComponent>* components);
   int ResolveSlot(int scope, std::string key);
   int NewSlot(int scope, const std::string& key, int line);
-  // Fixes or checks the type of a slot for a port; `user` names the port for messages.
-  Status TypeSlot(int slot, PortType type, int line, const std::string& user);
   Status Error(int line, const std::string& message) const;
 
   CompiledTree* out_;

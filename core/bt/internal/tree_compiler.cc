@@ -3,8 +3,12 @@
 #include <tinyxml2.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "core/bt/internal/builtin_nodes.h"
+#include "core/bt/internal/text.h"
 
 namespace btrl::bt::internal {
 namespace {
@@ -15,13 +19,6 @@ bool IsGenericTag(std::string_view tag) {
   return tag == "Action" || tag == "Condition" || tag == "Control" || tag == "Decorator";
 }
 
-// BT.CPP's scripted pre/post conditions: silently ignoring one would change what the tree does.
-bool IsScriptingAttribute(std::string_view name) {
-  static constexpr std::string_view kScripting[] = {"_skipIf",    "_successIf", "_failureIf",
-                                                    "_while",     "_onSuccess", "_onFailure",
-                                                    "_onHalted",  "_post"};
-  return std::find(std::begin(kScripting), std::end(kScripting), name) != std::end(kScripting);
-}
 
 int ChildCount(const XMLElement* e) {
   int n = 0;
@@ -57,6 +54,19 @@ std::vector<XmlAttr> ReadAttributes(const XMLElement* e) {
   return out;
 }
 
+// Tree IDs: an identifier, also allowing '-' and '.' (file-like names BT.CPP users write).
+bool IsValidTreeId(std::string_view id) {
+  if (id.empty()) return false;
+  const char f = id.front();
+  if (!((f >= 'a' && f <= 'z') || (f >= 'A' && f <= 'Z') || f == '_')) return false;
+  for (char c : id) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '-' || c == '.';
+    if (!ok) return false;
+  }
+  return true;
+}
+
 std::string Join(const std::vector<std::string>& ids, const char* separator) {
   std::string s;
   for (const std::string& id : ids) s += (s.empty() ? "" : separator) + id;
@@ -70,30 +80,101 @@ TreeCompiler::TreeCompiler(const Factory& factory, std::string source)
   out_->source = std::move(source);
 }
 
+TreeCompiler::~TreeCompiler() = default;
+
 Status TreeCompiler::Error(int line, const std::string& message) const {
   return InvalidArgumentError(out_->Where(std::max(line, 1)) + message);
 }
 
-StatusOr<std::unique_ptr<CompiledTree>> TreeCompiler::Compile(std::string_view xml) {
-  tinyxml2::XMLDocument doc;
-  if (doc.Parse(xml.data(), xml.size()) != tinyxml2::XML_SUCCESS) {
-    const char* what = doc.ErrorStr();
-    return Error(doc.ErrorLineNum(), std::string("malformed XML: ") + (what ? what : "unknown"));
+StatusOr<std::vector<std::string>> ListBehaviorTrees(std::string_view xml,
+                                                     const std::string& source) {
+  Factory none;
+  TreeCompiler compiler(none, source);
+  std::vector<std::string> ids;
+  BTRL_RETURN_IF_ERROR(compiler.LoadOnly(xml, &ids));
+  return ids;
+}
+
+Status TreeCompiler::LoadOnly(std::string_view xml, std::vector<std::string>* ids) {
+  std::vector<std::string> stack;
+  BTRL_RETURN_IF_ERROR(LoadDocument(std::string(xml), out_->source, true, 0, &stack));
+  *ids = tree_order_;
+  return Status::Ok();
+}
+
+StatusOr<std::unique_ptr<CompiledTree>> TreeCompiler::Compile(std::string_view xml,
+                                                              const std::string& main_id) {
+  std::vector<std::string> stack;
+  const bool has_main_doc = !xml.empty() || factory_.documents().empty();
+  if (has_main_doc) {
+    BTRL_RETURN_IF_ERROR(LoadDocument(std::string(xml), out_->source, true, 0, &stack));
   }
-  const XMLElement* root = doc.RootElement();
-  if (root == nullptr) return Error(1, "malformed XML: no document element");
-  BTRL_RETURN_IF_ERROR(CollectTrees(root));
-  // Check every tree on its own first, so an error in a tree that is not executed is still
-  // reported; then build the executed one.
+  const size_t own_trees = tree_order_.size();
+  // Trees registered in the factory are available as SubTrees (and by ID); the main document's
+  // own trees win no tie: a duplicated ID is an error, as in BT.CPP.
+  for (const auto& d : factory_.documents()) {
+    stack.clear();
+    BTRL_RETURN_IF_ERROR(LoadDocument(d->text, d->source, false, 0, &stack));
+  }
+  out_->compile_doc = 0;
+  std::string main = main_id;
+  if (main.empty() && has_main_doc) main = doc_mains_.front();
+  if (main.empty()) {
+    if (own_trees == 1) {
+      main = tree_order_.front();
+    } else if (!has_main_doc && tree_order_.size() == 1) {
+      main = tree_order_.front();
+    } else {
+      std::vector<std::string> own(tree_order_.begin(),
+                                   tree_order_.begin() + (has_main_doc ? own_trees : tree_order_.size()));
+      return Error(1, "the document defines " + std::to_string(own.size()) +
+                          " BehaviorTrees (" + Join(own, ", ") +
+                          ") but no main_tree_to_execute: set it, or name the tree to create");
+    }
+  }
+  if (trees_.count(main) == 0) {
+    return Error(1, "no BehaviorTree \"" + main + "\" (defined: " + Join(tree_order_, ", ") + ")");
+  }
+  out_->main_tree = main;
+  // Check every tree of the main document on its own first, so an error in a tree that is not
+  // executed is still reported; then build the executed one.
   for (const std::string& id : tree_order_) {
-    if (id != out_->main_tree) BTRL_RETURN_IF_ERROR(ExpandTree(id));
+    if (id != out_->main_tree && trees_.at(id).checked) BTRL_RETURN_IF_ERROR(ExpandTree(id));
   }
   BTRL_RETURN_IF_ERROR(ExpandTree(out_->main_tree));
+  BTRL_RETURN_IF_ERROR(FinishScripts());
   binder_.Finish();
+  for (size_t i = 0; i < out_->nodes.size(); ++i) {
+    CompiledNode& n = out_->nodes[i];
+    if (n.kind != NodeKind::kSetBlackboard || n.slots[1] >= 0) continue;
+    const SlotDef& target = out_->slots[n.slots[0]];
+    auto v = ParsePortValue(target.type, n.texts[1]);
+    if (!v.ok()) {
+      return InvalidArgumentError(out_->Where(n) + "SetBlackboard value \"" + n.texts[1] +
+                                  "\" for entry '" + target.key + "' (" +
+                                  PortTypeName(target.type) + "): " + v.status().message());
+    }
+    n.values.assign(1, std::move(v).value());
+  }
+  out_->compile_doc = 0;
   return std::move(out_);
 }
 
-Status TreeCompiler::CollectTrees(const XMLElement* root) {
+Status TreeCompiler::LoadDocument(std::string text, const std::string& source, bool checked,
+                                  int depth, std::vector<std::string>* include_stack) {
+  const int doc_index = static_cast<int>(out_->sources.size());
+  if (doc_index >= 1000) return InvalidArgumentError(source + ": too many documents");
+  out_->sources.push_back(source);
+  out_->compile_doc = doc_index;
+  auto doc = std::make_unique<tinyxml2::XMLDocument>();
+  if (doc->Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS) {
+    const char* what = doc->ErrorStr();
+    return Error(doc->ErrorLineNum(), std::string("malformed XML: ") + (what ? what : "unknown"));
+  }
+  const XMLElement* root = doc->RootElement();
+  docs_.push_back(std::move(doc));
+  doc_mains_.emplace_back();
+  if (root == nullptr) return Error(1, "malformed XML: no document element");
   if (std::string_view(root->Name()) != "root") {
     return Error(root->GetLineNum(), std::string("the document element must be <root>, got <") +
                                          root->Name() + ">");
@@ -104,54 +185,133 @@ Status TreeCompiler::CollectTrees(const XMLElement* root) {
                                          "\": btrl reads BehaviorTree.CPP v4 XML "
                                          "(BTCPP_format=\"4\")");
   }
+  if (const char* main = root->Attribute("main_tree_to_execute"); main != nullptr) {
+    doc_mains_[doc_index] = main;
+  }
+  std::vector<std::string> defined;
   for (const XMLElement* e = root->FirstChildElement(); e != nullptr; e = e->NextSiblingElement()) {
+    out_->compile_doc = doc_index;
     const std::string_view tag = e->Name();
-    if (tag == "TreeNodesModel") continue;
+    if (tag == "TreeNodesModel") {
+      for (const XMLElement* m = e->FirstChildElement(); m != nullptr; m = m->NextSiblingElement()) {
+        if (std::string_view(m->Name()) != "SubTree") continue;
+        const char* id = m->Attribute("ID");
+        if (id == nullptr) continue;
+        std::vector<ModelPort> ports;
+        for (const XMLElement* p = m->FirstChildElement(); p != nullptr; p = p->NextSiblingElement()) {
+          const char* name = p->Attribute("name");
+          if (name == nullptr) continue;
+          ModelPort port;
+          port.name = name;
+          if (const char* d = p->Attribute("default"); d != nullptr) {
+            port.default_value = d;
+            port.has_default = true;
+          }
+          ports.push_back(std::move(port));
+        }
+        subtree_models_[id] = std::move(ports);
+      }
+      continue;
+    }
     if (tag == "include") {
-      return Error(e->GetLineNum(), "<include> is not supported: put every tree in one file");
+      if (e->Attribute("ros_pkg") != nullptr) {
+        return Error(e->GetLineNum(), "<include ros_pkg=...> needs ROS; btrl resolves only "
+                                      "paths (relative to the including file)");
+      }
+      const char* path = e->Attribute("path");
+      if (path == nullptr || *path == '\0') {
+        return Error(e->GetLineNum(), "<include> needs a path attribute");
+      }
+      std::filesystem::path p(path);
+      if (p.is_relative()) {
+        const std::filesystem::path base = std::filesystem::path(source).parent_path();
+        p = base / p;
+      }
+      std::error_code ec;
+      std::filesystem::path canonical = std::filesystem::weakly_canonical(p, ec);
+      if (ec) canonical = p.lexically_normal();
+      const std::string key = canonical.string();
+      if (std::find(include_stack->begin(), include_stack->end(), key) != include_stack->end() ||
+          key == std::filesystem::weakly_canonical(source, ec).string()) {
+        return Error(e->GetLineNum(), "<include path=\"" + std::string(path) +
+                                          "\"> includes itself, directly or indirectly (" +
+                                          Join(*include_stack, " -> ") + ")");
+      }
+      if (depth >= kMaxIncludeDepth) return Error(e->GetLineNum(), "includes nested too deeply");
+      std::ifstream in(p, std::ios::binary);
+      if (!in) {
+        return Error(e->GetLineNum(), "<include path=\"" + std::string(path) +
+                                          "\">: cannot open " + p.string());
+      }
+      std::ostringstream content;
+      content << in.rdbuf();
+      include_stack->push_back(key);
+      BTRL_RETURN_IF_ERROR(LoadDocument(content.str(), p.string(), checked, depth + 1,
+                                        include_stack));
+      include_stack->pop_back();
+      continue;
     }
     if (tag != "BehaviorTree") {
       return Error(e->GetLineNum(), "unexpected <" + std::string(tag) +
-                                        "> under <root>: expected <BehaviorTree> or "
+                                        "> under <root>: expected <BehaviorTree>, <include> or "
                                         "<TreeNodesModel>");
     }
-    const char* id = e->Attribute("ID");
-    if (id == nullptr || *id == '\0') {
-      return Error(e->GetLineNum(), "<BehaviorTree> needs an ID attribute");
+    std::string id;
+    if (const char* a = e->Attribute("ID"); a != nullptr) {
+      id = a;
+      if (id.empty()) return Error(e->GetLineNum(), "<BehaviorTree ID=\"\">: the ID is empty");
+      if (!IsValidTreeId(id)) {
+        return Error(e->GetLineNum(), "BehaviorTree ID \"" + id +
+                                          "\" is malformed: use letters, digits, '_', '-' and "
+                                          "'.', starting with a letter or '_'");
+      }
+      if (IsReservedId(id)) {
+        return Error(e->GetLineNum(), "BehaviorTree ID \"" + id +
+                                          "\" is reserved (a built-in node or an XML keyword)");
+      }
+    } else {
+      // BT.CPP names an anonymous tree "BehaviorTree_<n>"; alone in its document it is the main one.
+      id = "BehaviorTree_" + std::to_string(anonymous_++);
     }
-    if (!trees_.emplace(id, e).second) {
-      return Error(e->GetLineNum(), std::string("BehaviorTree ID \"") + id + "\" is defined twice");
+    if (trees_.count(id) != 0) {
+      const TreeDef& first = trees_.at(id);
+      return Error(e->GetLineNum(), "BehaviorTree ID \"" + id + "\" is defined twice (also in " +
+                                        out_->sources[first.doc] + ":" +
+                                        std::to_string(first.element->GetLineNum()) + ")");
     }
-    tree_order_.push_back(id);
     if (const int n = ChildCount(e); n != 1) {
-      return Error(e->GetLineNum(), std::string("BehaviorTree \"") + id +
+      return Error(e->GetLineNum(), "BehaviorTree \"" + id +
                                         "\" must have exactly one root node, has " +
                                         std::to_string(n));
     }
+    trees_.emplace(id, TreeDef{e, doc_index, checked});
+    tree_order_.push_back(id);
+    defined.push_back(id);
   }
-  if (trees_.empty()) return Error(root->GetLineNum(), "no <BehaviorTree> in the document");
-  if (const char* main = root->Attribute("main_tree_to_execute"); main != nullptr) {
-    if (trees_.count(main) == 0) {
-      return Error(root->GetLineNum(), std::string("main_tree_to_execute=\"") + main +
-                                           "\" names no BehaviorTree (defined: " +
-                                           Join(tree_order_, ", ") + ")");
-    }
-    out_->main_tree = main;
-  } else if (trees_.size() == 1) {
-    out_->main_tree = tree_order_.front();
-  } else {
-    return Error(root->GetLineNum(), "the document defines " + std::to_string(trees_.size()) +
-                                         " BehaviorTrees (" + Join(tree_order_, ", ") +
-                                         ") but no main_tree_to_execute");
+  out_->compile_doc = doc_index;
+  if (depth == 0 && tree_order_.empty()) {
+    return Error(root->GetLineNum(), "no <BehaviorTree> in the document");
   }
+  if (!doc_mains_[doc_index].empty() && depth == 0 && checked &&
+      trees_.count(doc_mains_[doc_index]) == 0) {
+    return Error(root->GetLineNum(), "main_tree_to_execute=\"" + doc_mains_[doc_index] +
+                                         "\" names no BehaviorTree (defined: " +
+                                         Join(tree_order_, ", ") + ")");
+  }
+  // A single anonymous tree is its document's main tree.
+  if (doc_mains_[doc_index].empty() && defined.size() == 1) doc_mains_[doc_index] = defined[0];
   return Status::Ok();
 }
 
 Status TreeCompiler::ExpandTree(const std::string& id) {
   out_->nodes.clear();
+  out_->scripts.clear();
+  out_->conditions.clear();
   binder_.Reset();
   subtree_stack_.assign(1, id);
-  const XMLElement* top = trees_.at(id)->FirstChildElement();
+  const TreeDef& def = trees_.at(id);
+  out_->compile_doc = def.doc;
+  const XMLElement* top = def.element->FirstChildElement();
   BTRL_ASSIGN_OR_RETURN(int32_t root, Expand(top, PortBinder::kRootScope, id + "/" + Segment(top), 0));
   BTRL_CHECK_EQ(root, 0);
   return Status::Ok();
@@ -210,6 +370,19 @@ StatusOr<int32_t> TreeCompiler::Expand(const XMLElement* e, int scope, std::stri
   if (category == NodeCategory::kControl && children == 0) {
     return Error(line, "control node " + id_str + " must have at least one child");
   }
+  if (builtin != nullptr && builtin->min_children >= 0 &&
+      (children < builtin->min_children ||
+       (builtin->max_children >= 0 && children > builtin->max_children))) {
+    const std::string want =
+        builtin->max_children == builtin->min_children
+            ? "exactly " + std::to_string(builtin->min_children)
+            : builtin->max_children < 0
+                  ? "at least " + std::to_string(builtin->min_children)
+                  : std::to_string(builtin->min_children) + " or " +
+                        std::to_string(builtin->max_children);
+    return Error(line, id_str + " must have " + want + " children, has " +
+                           std::to_string(children));
+  }
 
   const int32_t index = static_cast<int32_t>(out_->nodes.size());
   out_->nodes.emplace_back();
@@ -222,7 +395,10 @@ StatusOr<int32_t> TreeCompiler::Expand(const XMLElement* e, int scope, std::stri
   node.ports = builtin ? &builtin->ports : &manifest->ports;
   node.manifest = std::move(manifest);
 
+  node.doc = static_cast<int16_t>(out_->compile_doc);
+
   std::vector<XmlAttr> port_attrs;
+  std::vector<XmlAttr> raw_attrs;
   for (const XmlAttr& a : attrs) {
     if (a.name == "name") {
       if (!a.value.empty()) node.name = std::string(a.value);
@@ -232,16 +408,20 @@ StatusOr<int32_t> TreeCompiler::Expand(const XMLElement* e, int scope, std::stri
                                std::string(tag) + ">");
       }
     } else if (a.name.front() == '_') {
-      if (IsScriptingAttribute(a.name)) {
-        return Error(line, "attribute '" + std::string(a.name) +
-                               "': BT.CPP scripted pre/post conditions are not supported");
-      }
+      // _description, _uid, _fullpath (Groot), and the scripted conditions (below).
+    } else if (builtin != nullptr &&
+               std::find(builtin->raw.begin(), builtin->raw.end(), a.name) != builtin->raw.end()) {
+      raw_attrs.push_back(a);
     } else {
       port_attrs.push_back(a);
     }
   }
   BTRL_RETURN_IF_ERROR(binder_.BindNode(&node, port_attrs, scope));
   BTRL_RETURN_IF_ERROR(CheckLiteralArgs(node, children));
+  if (builtin != nullptr && !builtin->raw.empty()) {
+    BTRL_RETURN_IF_ERROR(BindRaw(&out_->nodes[index], raw_attrs, scope));
+  }
+  BTRL_RETURN_IF_ERROR(BindConditions(&out_->nodes[index], attrs, scope));
   BTRL_RETURN_IF_ERROR(ExpandChildren(e, index, scope, depth));
   return index;
 }
@@ -273,7 +453,7 @@ StatusOr<int32_t> TreeCompiler::ExpandSubTree(const XMLElement* e,
   }
   auto tree = trees_.find(id);
   if (tree == trees_.end()) {
-    return Error(line, std::string("unknown SubTree ID \"") + id + "\" (this file defines: " +
+    return Error(line, std::string("unknown SubTree ID \"") + id + "\" (defined: " +
                            Join(tree_order_, ", ") + ")");
   }
   if (std::find(subtree_stack_.begin(), subtree_stack_.end(), id) != subtree_stack_.end()) {
@@ -294,12 +474,18 @@ StatusOr<int32_t> TreeCompiler::ExpandSubTree(const XMLElement* e,
     if (a.name == "name") {
       if (!a.value.empty()) name = std::string(a.value);
     } else if (a.name.front() == '_') {
-      if (IsScriptingAttribute(a.name)) {
-        return Error(line, "attribute '" + std::string(a.name) +
-                               "': BT.CPP scripted pre/post conditions are not supported");
-      }
+      // _autoremap (above), the scripted conditions (below), Groot's _description / _uid.
     } else {
       BTRL_RETURN_IF_ERROR(binder_.AddRemap(sub_scope, a, line));
+    }
+  }
+  // TreeNodesModel <SubTree> port defaults, for the ports this SubTree element does not remap.
+  if (auto model = subtree_models_.find(id); model != subtree_models_.end()) {
+    for (const ModelPort& p : model->second) {
+      if (!p.has_default) continue;
+      bool given = false;
+      for (const XmlAttr& a : attrs) given = given || a.name == p.name;
+      if (!given) BTRL_RETURN_IF_ERROR(binder_.AddRemap(sub_scope, XmlAttr{p.name, p.default_value}, line));
     }
   }
 
@@ -313,10 +499,15 @@ StatusOr<int32_t> TreeCompiler::ExpandSubTree(const XMLElement* e,
     node.path = path;
     node.line = line;
     node.ports = &NoPorts();
+    node.doc = static_cast<int16_t>(out_->compile_doc);
   }
-  const XMLElement* top = tree->second->FirstChildElement();
+  BTRL_RETURN_IF_ERROR(BindConditions(&out_->nodes[index], attrs, scope));
+  const XMLElement* top = tree->second.element->FirstChildElement();
   subtree_stack_.push_back(id);
+  const int saved_doc = out_->compile_doc;
+  out_->compile_doc = tree->second.doc;
   auto child = Expand(top, sub_scope, path + "/" + Segment(top), depth + 1);
+  out_->compile_doc = saved_doc;
   subtree_stack_.pop_back();
   if (!child.ok()) return child.status();
   out_->nodes[index].children.push_back(*child);
@@ -344,6 +535,278 @@ Status TreeCompiler::ExpandChildren(const XMLElement* e, int32_t node, int scope
     }
     BTRL_ASSIGN_OR_RETURN(int32_t child, Expand(c, scope, std::move(path), depth + 1));
     out_->nodes[node].children.push_back(child);
+  }
+  return Status::Ok();
+}
+
+}  // namespace btrl::bt::internal
+
+namespace btrl::bt::internal {
+namespace {
+
+// "{key}", "{@key}" or, when `bare` is allowed, a plain key name: the entry's key.
+bool ParseEntryName(std::string_view value, bool bare, std::string* key, bool* root) {
+  if (ParseBlackboardRef(value, key, root)) return !key->empty() && *key != "=";
+  if (!bare) return false;
+  std::string_view t = Trim(value);
+  *root = !t.empty() && t.front() == '@';
+  if (*root) t.remove_prefix(1);
+  if (t.empty()) return false;
+  for (char c : t) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '_';
+    if (!ok) return false;
+  }
+  *key = std::string(t);
+  return true;
+}
+
+// NodeStatus names for Precondition's `else` and the loops' `if_empty`.
+bool ParseStatusName(std::string_view v, NodeStatus* out) {
+  v = Trim(v);
+  if (v == "SUCCESS") *out = NodeStatus::kSuccess;
+  else if (v == "FAILURE") *out = NodeStatus::kFailure;
+  else if (v == "RUNNING") *out = NodeStatus::kRunning;
+  else if (v == "SKIPPED") *out = NodeStatus::kSkipped;
+  else return false;
+  return true;
+}
+
+PortType LoopItemType(std::string_view id) {
+  if (id == "LoopInt") return PortType::kInt;
+  if (id == "LoopBool") return PortType::kBool;
+  if (id == "LoopDouble") return PortType::kDouble;
+  return PortType::kString;
+}
+
+}  // namespace
+
+StatusOr<int32_t> TreeCompiler::AddScript(const CompiledNode& node, std::string_view attr,
+                                          std::string_view text, int scope) {
+  const ScriptKeyResolver resolve = [&](std::string_view key, bool root) {
+    return binder_.ResolveKey(scope, key, root);
+  };
+  auto script = CompileScript(text, resolve, factory_.scripting_enums());
+  if (!script.ok()) {
+    return Error(node.line, node.id + " " + std::string(attr) + "=\"" + std::string(text) +
+                                "\": " + script.status().message());
+  }
+  for (const ScriptExpr& e : script->exprs) {
+    if (e.op == ScriptOp::kCreate) out_->slots[e.slot].declared = true;
+  }
+  out_->scripts.push_back(std::move(script).value());
+  return static_cast<int32_t>(out_->scripts.size() - 1);
+}
+
+Status TreeCompiler::BindConditions(CompiledNode* node, const std::vector<XmlAttr>& attrs,
+                                    int scope) {
+  static constexpr std::string_view kPre[] = {"_failureIf", "_successIf", "_skipIf", "_while"};
+  static constexpr std::string_view kPost[] = {"_onSuccess", "_onFailure", "_onHalted", "_post"};
+  NodeConditions c;
+  bool any = false;
+  for (const XmlAttr& a : attrs) {
+    if (a.name.empty() || a.name.front() != '_') continue;
+    for (int k = 0; k < NodeConditions::kNumPre; ++k) {
+      if (a.name != kPre[k]) continue;
+      BTRL_ASSIGN_OR_RETURN(c.pre[k], AddScript(*node, a.name, a.value, scope));
+      any = true;
+    }
+    for (int k = 0; k < NodeConditions::kNumPost; ++k) {
+      if (a.name != kPost[k]) continue;
+      BTRL_ASSIGN_OR_RETURN(c.post[k], AddScript(*node, a.name, a.value, scope));
+      any = true;
+    }
+  }
+  if (any) {
+    out_->conditions.push_back(c);
+    node->conditions = static_cast<int32_t>(out_->conditions.size() - 1);
+  }
+  return Status::Ok();
+}
+
+Status TreeCompiler::BindRaw(CompiledNode* node, const std::vector<XmlAttr>& raw, int scope) {
+  const auto find = [&](std::string_view name) -> const XmlAttr* {
+    for (const XmlAttr& a : raw) {
+      if (a.name == name) return &a;
+    }
+    return nullptr;
+  };
+  const auto require = [&](std::string_view name) -> StatusOr<const XmlAttr*> {
+    const XmlAttr* a = find(name);
+    if (a == nullptr) {
+      return Error(node->line, "missing required port '" + std::string(name) + "' of " + node->id);
+    }
+    return a;
+  };
+  // An entry name: {key}, {@key} or a bare key; its slot (not typed: the node adapts).
+  const auto entry = [&](std::string_view name, bool bare) -> StatusOr<int32_t> {
+    BTRL_ASSIGN_OR_RETURN(const XmlAttr* a, require(name));
+    std::string key;
+    bool root = false;
+    if (!ParseEntryName(a->value, bare, &key, &root)) {
+      return Error(node->line, node->id + " " + std::string(name) +
+                                   ": expected a blackboard entry such as {key}, got " +
+                                   Quoted(a->value));
+    }
+    const int slot = binder_.ResolveKey(scope, key, root);
+    out_->slots[slot].declared = true;
+    return slot;
+  };
+  const auto literal_bool = [&](std::string_view name, bool fallback) -> StatusOr<int32_t> {
+    const XmlAttr* a = find(name);
+    if (a == nullptr) return fallback ? 1 : 0;
+    auto v = ParsePortValue(PortType::kBool, a->value);
+    if (!v.ok()) return Error(node->line, node->id + " " + std::string(name) + ": " + v.status().message());
+    return std::get<bool>(*v) ? 1 : 0;
+  };
+  const auto literal_status = [&](std::string_view name, NodeStatus fallback) -> StatusOr<int32_t> {
+    const XmlAttr* a = find(name);
+    NodeStatus st = fallback;
+    if (a != nullptr && !ParseStatusName(a->value, &st)) {
+      return Error(node->line, node->id + " " + std::string(name) +
+                                   ": expected SUCCESS, FAILURE, RUNNING or SKIPPED, got " +
+                                   Quoted(a->value));
+    }
+    return static_cast<int32_t>(st);
+  };
+  // A literal, or a blackboard entry {key}: (slot or -1, text).
+  const auto value = [&](std::string_view name) -> Status {
+    BTRL_ASSIGN_OR_RETURN(const XmlAttr* a, require(name));
+    std::string key;
+    bool root = false;
+    if (ParseEntryName(a->value, false, &key, &root)) {
+      const int slot = binder_.ResolveKey(scope, key, root);
+      out_->slots[slot].declared = true;
+      node->slots.push_back(slot);
+      node->texts.emplace_back();
+    } else {
+      node->slots.push_back(-1);
+      node->texts.emplace_back(a->value);
+    }
+    return Status::Ok();
+  };
+
+  switch (node->kind) {
+    case NodeKind::kScript:
+    case NodeKind::kScriptCondition: {
+      BTRL_ASSIGN_OR_RETURN(const XmlAttr* a, require("code"));
+      BTRL_ASSIGN_OR_RETURN(node->script, AddScript(*node, "code", a->value, scope));
+      return Status::Ok();
+    }
+    case NodeKind::kPrecondition: {
+      BTRL_ASSIGN_OR_RETURN(const XmlAttr* a, require("if"));
+      BTRL_ASSIGN_OR_RETURN(node->script, AddScript(*node, "if", a->value, scope));
+      BTRL_ASSIGN_OR_RETURN(node->param, literal_status("else", NodeStatus::kFailure));
+      return Status::Ok();
+    }
+    case NodeKind::kSetBlackboard: {
+      BTRL_ASSIGN_OR_RETURN(const int32_t out, entry("output_key", true));
+      node->slots.push_back(out);
+      node->texts.emplace_back();
+      return value("value");
+    }
+    case NodeKind::kUnsetBlackboard: {
+      BTRL_ASSIGN_OR_RETURN(const int32_t slot, entry("key", true));
+      node->slots.push_back(slot);
+      return Status::Ok();
+    }
+    case NodeKind::kWasEntryUpdated:
+    case NodeKind::kSkipUnlessUpdated:
+    case NodeKind::kWaitValueUpdate: {
+      BTRL_ASSIGN_OR_RETURN(const int32_t slot, entry("entry", true));
+      node->slots.push_back(slot);
+      return Status::Ok();
+    }
+    case NodeKind::kTryCatch: {
+      BTRL_ASSIGN_OR_RETURN(node->param, literal_bool("catch_on_halt", false));
+      return Status::Ok();
+    }
+    case NodeKind::kRunOnce: {
+      BTRL_ASSIGN_OR_RETURN(node->param, literal_bool("then_skip", true));
+      return Status::Ok();
+    }
+    case NodeKind::kSwitch: {
+      const BuiltinNode* b = FindBuiltin(node->id);
+      for (std::string_view name : b->raw) BTRL_RETURN_IF_ERROR(value(name));
+      return Status::Ok();
+    }
+    case NodeKind::kLoop: {
+      node->value_type = LoopItemType(node->id);
+      BTRL_ASSIGN_OR_RETURN(node->param, literal_status("if_empty", NodeStatus::kSuccess));
+      BTRL_ASSIGN_OR_RETURN(const XmlAttr* q, require("queue"));
+      std::string key;
+      bool root = false;
+      if (ParseEntryName(q->value, false, &key, &root)) {
+        const int slot = binder_.ResolveKey(scope, key, root);
+        out_->slots[slot].declared = true;
+        node->slots.push_back(slot);
+      } else {
+        node->slots.push_back(-1);
+        std::string_view rest = q->value;
+        while (!Trim(rest).empty()) {
+          const size_t semi = rest.find(';');
+          const std::string_view item = rest.substr(0, semi);
+          auto v = ParsePortValue(node->value_type, node->value_type == PortType::kString ? item : Trim(item));
+          if (!v.ok()) {
+            return Error(node->line, node->id + " queue item " + Quoted(item) + ": " +
+                                         v.status().message());
+          }
+          node->values.push_back(std::move(v).value());
+          if (semi == std::string_view::npos) break;
+          rest.remove_prefix(semi + 1);
+        }
+      }
+      if (const XmlAttr* v = find("value"); v != nullptr) {
+        std::string vkey;
+        bool vroot = false;
+        if (!ParseEntryName(v->value, true, &vkey, &vroot)) {
+          return Error(node->line, node->id + " value: expected a blackboard entry, got " +
+                                       Quoted(v->value));
+        }
+        const int slot = binder_.ResolveKey(scope, vkey, vroot);
+        out_->slots[slot].declared = true;
+        BTRL_RETURN_IF_ERROR(binder_.TypeSlot(slot, node->value_type, node->line,
+                                              "port 'value' of " + node->id));
+        node->slots.push_back(slot);
+      } else {
+        node->slots.push_back(-1);
+      }
+      return Status::Ok();
+    }
+    default:
+      return Status::Ok();
+  }
+}
+
+Status TreeCompiler::FinishScripts() {
+  // Entries only scripts (or SetBlackboard) write get the type of the value first written to them,
+  // so `counter := 0` makes a number and `msg := 'hi'` a string. Two passes follow chains a := b.
+  const auto slot_type = [&](int slot) {
+    const SlotDef& d = out_->slots[slot];
+    return d.typed ? static_cast<int>(d.type) : -1;
+  };
+  for (int pass = 0; pass < 2; ++pass) {
+    for (const Script& script : out_->scripts) {
+      for (size_t i = 0; i < script.exprs.size(); ++i) {
+        const ScriptExpr& e = script.exprs[i];
+        if (e.op < ScriptOp::kCreate) continue;
+        SlotDef& d = out_->slots[e.slot];
+        if (d.typed || d.initial) continue;
+        const int t = InferScriptType(script, e.a, slot_type);
+        if (t < 0) continue;
+        d.typed = true;
+        d.type = static_cast<PortType>(t);
+      }
+    }
+  }
+  for (const CompiledNode& n : out_->nodes) {
+    if (n.kind != NodeKind::kSetBlackboard || n.slots[1] < 0) continue;
+    SlotDef& to = out_->slots[n.slots[0]];
+    const SlotDef& from = out_->slots[n.slots[1]];
+    if (!to.typed && from.typed) {
+      to.typed = true;
+      to.type = from.type;
+    }
   }
   return Status::Ok();
 }
