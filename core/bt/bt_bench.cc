@@ -15,6 +15,7 @@
 //       Hold                          stateful action, keeps running
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <vector>
@@ -137,6 +138,13 @@ constexpr char kScripted[] = R"xml(<root BTCPP_format="4">
 
 using Clock = std::chrono::steady_clock;
 
+// Thread CPU time: on a shared machine wall time also counts the time other processes ran.
+double CpuSeconds() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
 double Seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
@@ -161,20 +169,30 @@ int Main() {
   if (Status s = bench.blackboard().Set<double>("x", 1.0); !s.ok()) Die(s);
 
   // Ticks per second: best and median of 7 rounds.
-  constexpr long kTicks = 10'000'000;
+  // BTRL_BENCH_TICKS: ticks per round (default 10 M); set, the bench stops after this part
+  // (for instruction counts under valgrind).
+  const char* ticks_env = std::getenv("BTRL_BENCH_TICKS");
+  const long kTicks = ticks_env != nullptr ? std::atol(ticks_env) : 10'000'000;
   std::vector<double> rates;
+  std::vector<double> cpu_rates;
   for (int round = 0; round < 7; ++round) {
     const auto t0 = Clock::now();
+    const double c0 = CpuSeconds();
     for (long i = 0; i < kTicks; ++i) {
       if (bench.Tick() != NodeStatus::kRunning) Die(InternalError("tree stopped running"));
     }
+    cpu_rates.push_back(kTicks / (CpuSeconds() - c0));
     rates.push_back(kTicks / Seconds(t0, Clock::now()));
   }
   std::sort(rates.begin(), rates.end());
+  std::sort(cpu_rates.begin(), cpu_rates.end());
   std::printf("reactive 10-node tree (%d nodes, all ticked every tick):\n",
               (*tree)->node_count());
   std::printf("  ticks/s: median %.2f M, best %.2f M  (%.1f ns/tick, %.2f ns per node)\n",
               rates[3] / 1e6, rates.back() / 1e6, 1e9 / rates[3], 1e9 / rates[3] / 10);
+  std::printf("  ticks per CPU second: median %.2f M, best %.2f M\n", cpu_rates[3] / 1e6,
+              cpu_rates.back() / 1e6);
+  if (ticks_env != nullptr) return 0;
 
   {
     auto scripted = Tree::FromText(kScripted, f, "scripted");

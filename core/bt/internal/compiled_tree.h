@@ -63,6 +63,9 @@ enum class NodeKind : uint8_t {
   kLoop,
   kSkipUnlessUpdated,
   kWaitValueUpdate,
+  // Not a node type: the executor dispatches a node that has scripted pre/post conditions
+  // through this kind (RtNode::dispatch), so nodes without them pay nothing for the feature.
+  kConditioned,
 };
 
 enum class NodeCategory : uint8_t { kCondition, kAction, kControl, kDecorator };

@@ -6,6 +6,19 @@
 #include "core/bt/internal/executor.h"
 
 namespace btrl::bt::internal {
+namespace {
+
+// When a control node has passed all its children, those that ran are SUCCESS / FAILURE and the
+// skipped ones IDLE: so "all idle" means "all skipped", found without counting on every tick.
+bool AllIdleChildren(const std::vector<RtNode>& nodes, const RtNode& n) {
+  for (int32_t k = 0; k < n.num_children; ++k) {
+    if (nodes[n.children[k]].status != NodeStatus::kIdle) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 
 // Sequence (stop_on == FAILURE) and Fallback (stop_on == SUCCESS). Ticks children in order from
 // the one it stopped at: a child that does not stop it moves on to the next child in the same
@@ -19,15 +32,14 @@ NodeStatus Executor::TickSequential(RtNode& n, NodeStatus stop_on) {
     if (s == NodeStatus::kRunning) return s;
     if (s == stop_on) {
       ResetChildren(n);
-      n.idx = n.aux = 0;
+      n.idx = 0;
       return s;
     }
-    if (s == NodeStatus::kSkipped) [[unlikely]] ++n.aux;  // aux: skipped children
     ++n.idx;
   }
-  const bool all_skipped = n.aux == n.num_children;
+  const bool all_skipped = AllIdleChildren(nodes_, n);
   ResetChildren(n);
-  n.idx = n.aux = 0;
+  n.idx = 0;
   return all_skipped ? NodeStatus::kSkipped : Opposite(stop_on);
 }
 
@@ -99,7 +111,6 @@ void Executor::HaltReactiveSiblings(const RtNode& n, int32_t running) {
 // passed, resets them and returns the opposite of `stop_on`.
 NodeStatus Executor::TickReactive(RtNode& n, NodeStatus stop_on) {
   n.status = NodeStatus::kRunning;
-  int32_t skipped = 0;
   for (int32_t k = 0; k < n.num_children; ++k) {
     const NodeStatus s = Tick(n.children[k]);
     if (fatal_) [[unlikely]] return NodeStatus::kFailure;
@@ -111,10 +122,10 @@ NodeStatus Executor::TickReactive(RtNode& n, NodeStatus stop_on) {
       ResetChildren(n);
       return s;
     }
-    skipped += s == NodeStatus::kSkipped;
   }
+  const bool all_skipped = AllIdleChildren(nodes_, n);
   ResetChildren(n);
-  return skipped == n.num_children ? NodeStatus::kSkipped : Opposite(stop_on);
+  return all_skipped ? NodeStatus::kSkipped : Opposite(stop_on);
 }
 
 // Ticks every child that has not finished yet, each tick. Succeeds once success_count children

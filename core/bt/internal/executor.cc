@@ -69,6 +69,7 @@ Status Executor::Build() {
     r.children = d.children.data();
     r.an_index = d.an_index;
     r.cond = d.conditions;
+    r.dispatch = d.conditions >= 0 ? NodeKind::kConditioned : d.kind;
     const NodeInit init(this, static_cast<int>(i));
     if (d.manifest != nullptr) {
       auto leaf = d.manifest->build(init, host_, *d.manifest);
@@ -194,22 +195,23 @@ void Executor::SafeHalt() {
   }
 }
 
-NodeStatus Executor::Tick(int32_t i) {
-  RtNode& n = nodes_[i];
-  // Nodes without scripted conditions pay this one test.
-  if (n.cond >= 0) [[unlikely]] return TickConditioned(n, i);
-  return Dispatch(n, i);
-}
-
-NodeStatus Executor::Dispatch(RtNode& n, int32_t i) {
+// Inlined into Tick so that a node without conditions costs what it did before they existed.
+// Leaves never return SKIPPED (the engine turns it into a fault), so they store their status
+// directly; after a fatal error, control nodes keep the RUNNING marks they set on entry, so that
+// the halt that follows reaches every running descendant.
+[[gnu::always_inline]] inline NodeStatus Executor::Dispatch(RtNode& n, int32_t i, NodeKind kind) {
   current_ = i;
   NodeStatus s;
-  switch (n.kind) {
-    case NodeKind::kCondition: s = TickCondition(n, i); break;
-    case NodeKind::kSyncAction: s = TickSyncAction(n, i); break;
-    case NodeKind::kStatefulAction: s = TickStatefulAction(n, i); break;
-    case NodeKind::kAlwaysSuccess: s = TickConstant(i, NodeStatus::kSuccess); break;
-    case NodeKind::kAlwaysFailure: s = TickConstant(i, NodeStatus::kFailure); break;
+  switch (kind) {
+    case NodeKind::kCondition:
+      s = TickCondition(n, i);
+      n.status = s;
+      return s;
+    case NodeKind::kSyncAction: s = TickSyncAction(n, i); goto leaf;
+    case NodeKind::kStatefulAction: s = TickStatefulAction(n, i); goto leaf;
+    case NodeKind::kAlwaysSuccess: s = TickConstant(i, NodeStatus::kSuccess); goto leaf;
+    case NodeKind::kAlwaysFailure: s = TickConstant(i, NodeStatus::kFailure); goto leaf;
+    case NodeKind::kConditioned: return TickConditioned(n, i);
     case NodeKind::kSequence: s = TickSequential(n, NodeStatus::kFailure); break;
     case NodeKind::kSequenceWithMemory: s = TickSequenceWithMemory(n); break;
     case NodeKind::kReactiveSequence: s = TickReactive(n, NodeStatus::kFailure); break;
@@ -251,10 +253,17 @@ NodeStatus Executor::Dispatch(RtNode& n, int32_t i) {
     case NodeKind::kWaitValueUpdate: s = TickEntryUpdated(n, i, NodeStatus::kRunning); break;
     default: s = NodeStatus::kFailure; break;
   }
-  // After a fatal error, keep the RUNNING marks control nodes set on entry, so that the halt that
-  // follows reaches every running descendant. A skipped node stays idle (BT.CPP).
+  // A skipped node stays idle (BT.CPP).
   if (!fatal_) [[likely]] n.status = s == NodeStatus::kSkipped ? NodeStatus::kIdle : s;
   return s;
+leaf:
+  if (!fatal_) [[likely]] n.status = s;
+  return s;
+}
+
+NodeStatus Executor::Tick(int32_t i) {
+  RtNode& n = nodes_[i];
+  return Dispatch(n, i, n.dispatch);
 }
 
 bool Executor::RunScript(int32_t i, int32_t k, ScriptValue* result) {
@@ -322,7 +331,7 @@ NodeStatus Executor::TickConditioned(RtNode& n, int32_t i) {
     current_ = i;
     if (!fatal_) n.status = s == NodeStatus::kSkipped ? NodeStatus::kIdle : s;
   } else {
-    s = Dispatch(n, i);
+    s = Dispatch(n, i, n.kind);
   }
   if (IsCompleted(s) && !fatal_) {
     ScriptValue ignored;
@@ -376,7 +385,7 @@ NodeStatus Executor::TickStatefulAction(RtNode& n, int32_t i) {
   } else {
     return n.status;  // finished and not reset by its parent: BT.CPP returns the old result
   }
-  if (s == NodeStatus::kIdle || pending_fail_) [[unlikely]] {
+  if (s == NodeStatus::kIdle || s == NodeStatus::kSkipped || pending_fail_) [[unlikely]] {
     // The engine fails it; if it thinks it is running, stop what it started.
     if (s == NodeStatus::kRunning) leaf->OnHalted();
     s = LeafFault(i, s, callback);

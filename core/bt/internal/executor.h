@@ -49,6 +49,7 @@ extern const bool kAlwaysSet;
 //   t0:  start time in microseconds (Timeout, Delay)
 struct RtNode {
   NodeKind kind = NodeKind::kSequence;
+  NodeKind dispatch = NodeKind::kSequence;  // kind, or kConditioned when cond >= 0
   NodeStatus status = NodeStatus::kIdle;
   bool dynamic_args = false;  // built-in arguments come from the blackboard: check them per tick
   int32_t num_children = 0;
@@ -91,7 +92,7 @@ class Executor {
 
   // executor.cc: dispatch, leaves, halting, errors.
   NodeStatus Tick(int32_t i);
-  NodeStatus Dispatch(RtNode& n, int32_t i);
+  NodeStatus Dispatch(RtNode& n, int32_t i, NodeKind kind);
   // A node with scripted pre/post conditions (BT.CPP's checkPreConditions / checkPostConditions).
   NodeStatus TickConditioned(RtNode& n, int32_t i);
   // Runs script `k` for node i; false (and an error recorded) when it fails.
