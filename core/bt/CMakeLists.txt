@@ -4,6 +4,7 @@ find_package(tinyxml2 REQUIRED)
 
 set(BTRL_BT_SOURCES
   blackboard.cc
+  export.cc
   factory.cc
   hooks.cc
   node_init.cc
@@ -20,6 +21,7 @@ set(BTRL_BT_SOURCES
   internal/script.cc
   internal/script_nodes.cc
   internal/tree_compiler.cc
+  internal/tree_compiler_scripts.cc
 )
 
 add_library(btrl_bt ${BTRL_BT_SOURCES})
@@ -44,6 +46,7 @@ if(BTRL_BUILD_TESTS)
       decorator_nodes_test.cc
       deploy_trees_test.cc
       documents_test.cc
+      export_test.cc
       factory_test.cc
       hooks_test.cc
       port_test.cc

@@ -165,9 +165,15 @@ TEST(ScriptFuzzTest, CompilerAndEvaluatorSurviveGeneratedMutatedAndRandomScripts
 TEST(ScriptFuzzTest, PathologicalInputsAreRejectedWithoutExhaustingTheStack) {
   Env env;
   const ScriptKeyResolver resolve = [&](std::string_view k, bool root) { return env.Resolve(k, root); };
-  for (const std::string& s :
-       {std::string(100000, '('), std::string(100000, '!') + "1", std::string(50000, '-'),
-        "a" + std::string(100000, '?'), std::string(100000, '\''), "1" + std::string(20000, '+')}) {
+  // Built with append: GCC 12 warns falsely (-Wrestrict) on "a" + std::string(n, c) under ASan.
+  const auto repeat = [](std::string head, size_t n, char c, std::string tail) {
+    head.append(n, c);
+    head.append(tail);
+    return head;
+  };
+  for (const std::string& s : {repeat("", 100000, '(', ""), repeat("", 100000, '!', "1"),
+                               repeat("", 50000, '-', ""), repeat("a", 100000, '?', ""),
+                               repeat("", 100000, '\'', ""), repeat("1", 20000, '+', "")}) {
     EXPECT_FALSE(CompileScript(s, resolve, {}).ok());
   }
   std::string long_chain = "1";

@@ -13,6 +13,14 @@
 // a malformed or misplaced learn(lo, hi), an unknown SubTree ID or a cycle of SubTrees; nothing is
 // returned half-built, and no exception escapes.
 //
+// Learnable ports are written `dx="learn(-0.5, 0.5)"` (btrl's shorthand), or in a form stock
+// BehaviorTree.CPP loads with typed ports: `dx="{theta_1_dx}"`, with the entry declared learnable
+// in the tree's TreeNodesModel model,
+//   <SubTree ID="MainTree"><input_port name="theta_1_dx" type="double">learn(-0.5, 0.5)</input_port>
+// which btrl rewrites to learn(-0.5, 0.5) on every port of that tree that reads the entry (the
+// parameter space is the same: the component is named after the port, "1.dx"). In BT.CPP the
+// entry is an ordinary blackboard entry that a policy node (or `btrl export`) fills in.
+//
 // Thread safety: immutable; parameter_space() and Instantiate() may be called from many threads.
 // The Tree keeps what it needs from the Factory, which may be destroyed after loading.
 #pragma once

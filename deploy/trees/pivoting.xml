@@ -2,7 +2,10 @@
 <!-- pivoting (SPEC.md section 2.4): AN1 advances along x until the contact force exceeds the
      threshold (its x at contact is the context); AN2 and AN3 learn (dx, dz); AN4 learns dz towards
      the fixed x goal. Fails as soon as the box drops. -->
-<!-- learn(lo, hi) marks a learnable parameter in [lo, hi] (btrl); it is a plain attribute value. -->
+<!-- Learnable ports read blackboard entries {theta_<i>_<port>} that the upper-level policy writes
+     when action i starts; TreeNodesModel declares each entry learn(lo, hi) (its bounds) in the
+     MainTree model, which BehaviorTree.CPP reads as a port description. btrl also reads the
+     shorthand dx="learn(lo, hi)" written on the port itself. -->
 <root BTCPP_format="4" main_tree_to_execute="MainTree">
   <BehaviorTree ID="MainTree">
     <ReactiveSequence>
@@ -12,13 +15,20 @@
           <ContactForceAbove threshold="3.0"/>
           <MoveAlongX dx="0.30"/>
         </ReactiveFallback>
-        <MoveRelative dx="learn(-0.10, 0.10)" dz="learn(0.00, 0.20)"/>
-        <MoveRelative dx="learn(-0.10, 0.10)" dz="learn(0.00, 0.20)"/>
-        <MoveToX x="0.30" dz="learn(-0.10, 0.10)"/>
+        <MoveRelative dx="{theta_1_dx}" dz="{theta_1_dz}"/>
+        <MoveRelative dx="{theta_2_dx}" dz="{theta_2_dz}"/>
+        <MoveToX x="0.30" dz="{theta_3_dz}"/>
       </Sequence>
     </ReactiveSequence>
   </BehaviorTree>
   <TreeNodesModel>
+    <SubTree ID="MainTree">
+      <input_port name="theta_1_dx" type="double">learn(-0.10, 0.10)</input_port>
+      <input_port name="theta_1_dz" type="double">learn(0.00, 0.20)</input_port>
+      <input_port name="theta_2_dx" type="double">learn(-0.10, 0.10)</input_port>
+      <input_port name="theta_2_dz" type="double">learn(0.00, 0.20)</input_port>
+      <input_port name="theta_3_dz" type="double">learn(-0.10, 0.10)</input_port>
+    </SubTree>
     <Action ID="MoveAlongX">
       <input_port name="dx" type="double">x motion from the start [m]</input_port>
     </Action>

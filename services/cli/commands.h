@@ -14,6 +14,9 @@ int BenchCommand(const std::vector<std::string>& args);
 // btrl config FILE: validates a sweep config and lists the runs it expands into.
 int ConfigCommand(const std::vector<std::string>& args);
 
+// btrl export --tree FILE [--theta ...]: a tree stock BehaviorTree.CPP loads (export_command.cc).
+int ExportCommand(const std::vector<std::string>& args);
+
 // Prints "btrl <command>: error: <message>" on stderr and returns `code`.
 int Fail(const std::string& command, const std::string& message, int code);
 

@@ -16,6 +16,7 @@ constexpr const char* kUsage =
     "  rollout   run one episode of a task for a context and a parameter vector theta\n"
     "  bench     print the performance figures (SAC updates/s, rollouts, replay memory)\n"
     "  config    validate a sweep config file and list the runs it expands into\n"
+    "  export    write a tree stock BehaviorTree.CPP loads (learnable ports as entries or theta)\n"
     "  query     results database: sweeps, runs, curves, evals, episodes, aggregates (read-only)\n"
     "  sql       one read-only SQL statement on a results database\n"
     "  db        results database maintenance: check, backup, migrate\n";
@@ -34,6 +35,7 @@ int main(int argc, char** argv) {
   if (command == "rollout") return btrl::cli::RolloutCommand(args);
   if (command == "bench") return btrl::cli::BenchCommand(args);
   if (command == "config") return btrl::cli::ConfigCommand(args);
+  if (command == "export") return btrl::cli::ExportCommand(args);
   if (command == "query") return btrl::cli::QueryCommand(args);
   if (command == "sql") return btrl::cli::SqlCommand(args);
   if (command == "db") return btrl::cli::DbCommand(args);

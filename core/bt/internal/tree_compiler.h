@@ -95,6 +95,8 @@ class TreeCompiler {
   std::map<std::string, TreeDef, std::less<>> trees_;
   std::vector<std::string> tree_order_;
   std::map<std::string, std::vector<ModelPort>, std::less<>> subtree_models_;
+  // Tree ID -> blackboard key -> "learn(lo, hi)" (from the tree's TreeNodesModel model).
+  std::map<std::string, std::map<std::string, std::string, std::less<>>, std::less<>> learnable_;
   std::vector<std::string> subtree_stack_;
   int anonymous_ = 0;
 };
