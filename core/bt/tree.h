@@ -13,6 +13,14 @@
 // a malformed or misplaced learn(lo, hi), an unknown SubTree ID or a cycle of SubTrees; nothing is
 // returned half-built, and no exception escapes.
 //
+// Learnable ports are written `dx="learn(-0.5, 0.5)"` (btrl's shorthand), or in a form stock
+// BehaviorTree.CPP loads with typed ports: `dx="{theta_1_dx}"`, with the entry declared learnable
+// in the tree's TreeNodesModel model,
+//   <SubTree ID="MainTree"><input_port name="theta_1_dx" type="double">learn(-0.5, 0.5)</input_port>
+// which btrl rewrites to learn(-0.5, 0.5) on every port of that tree that reads the entry (the
+// parameter space is the same: the component is named after the port, "1.dx"). In BT.CPP the
+// entry is an ordinary blackboard entry that a policy node (or `btrl export`) fills in.
+//
 // Thread safety: immutable; parameter_space() and Instantiate() may be called from many threads.
 // The Tree keeps what it needs from the Factory, which may be destroyed after loading.
 #pragma once
@@ -36,9 +44,17 @@ class Tree : public std::enable_shared_from_this<Tree> {
  public:
   // NotFound when the file cannot be read; otherwise as FromText with the path as source name.
   static StatusOr<std::shared_ptr<const Tree>> FromFile(const std::string& path, const Factory& f);
-  // `source_name` prefixes error messages ("<source_name>:<line>: ...").
+  // `source_name` prefixes error messages ("<source_name>:<line>: ...") and is the directory
+  // relative <include path="..."> resolve against. `tree_id` picks the BehaviorTree to execute;
+  // "" means the document's main_tree_to_execute, else its only tree. Trees registered in the
+  // factory (RegisterBehaviorTreeFromText) may be used as SubTrees.
   static StatusOr<std::shared_ptr<const Tree>> FromText(std::string_view xml, const Factory& f,
-                                                        std::string source_name = "<string>");
+                                                        std::string source_name = "<string>",
+                                                        const std::string& tree_id = "");
+  static StatusOr<std::shared_ptr<const Tree>> FromFile(const std::string& path, const Factory& f,
+                                                        const std::string& tree_id);
+  // BT.CPP's factory.createTree(id): the tree `tree_id` of the documents registered in `f`.
+  static StatusOr<std::shared_ptr<const Tree>> Create(const Factory& f, const std::string& tree_id);
 
   ~Tree();
   Tree(const Tree&) = delete;

@@ -22,6 +22,9 @@ int LearnerCommand(const std::vector<std::string>& args);    // btrl learner (bt
 int WorkerCommand(const std::vector<std::string>& args);     // btrl worker
 int BenchDdsCommand(const std::vector<std::string>& args);   // btrl bench-dds
 
+// btrl export --tree FILE [--theta ...]: a tree stock BehaviorTree.CPP loads (export_command.cc).
+int ExportCommand(const std::vector<std::string>& args);
+
 // Prints "btrl <command>: error: <message>" on stderr and returns `code`.
 int Fail(const std::string& command, const std::string& message, int code);
 

@@ -26,6 +26,7 @@ constexpr const char* kUsage =
     "  bench     print the performance figures (SAC updates/s, rollouts, replay memory)\n"
     "  bench-dds the DDS figures: transitions/s, action round trip, weight latency\n"
     "  config    validate a sweep config file and list the runs it expands into\n"
+    "  export    write a tree stock BehaviorTree.CPP loads (learnable ports as entries or theta)\n"
     "  query     results database: sweeps, runs, curves, evals, episodes, aggregates (read-only)\n"
     "  sql       one read-only SQL statement on a results database\n"
     "  db        results database maintenance: check, backup, migrate\n"
@@ -63,6 +64,7 @@ int main(int argc, char** argv) {
   if (command == "worker") return btrl::cli::WorkerCommand(args);
   if (command == "rollout") return btrl::cli::RolloutCommand(args);
   if (command == "config") return btrl::cli::ConfigCommand(args);
+  if (command == "export") return btrl::cli::ExportCommand(args);
   if (command == "query") return btrl::cli::QueryCommand(args);
   if (command == "sql") return btrl::cli::SqlCommand(args);
   if (command == "db") return btrl::cli::DbCommand(args);

@@ -3,8 +3,12 @@
 #include <tinyxml2.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "core/bt/internal/builtin_nodes.h"
+#include "core/bt/internal/text.h"
 
 namespace btrl::bt::internal {
 namespace {
@@ -15,13 +19,6 @@ bool IsGenericTag(std::string_view tag) {
   return tag == "Action" || tag == "Condition" || tag == "Control" || tag == "Decorator";
 }
 
-// BT.CPP's scripted pre/post conditions: silently ignoring one would change what the tree does.
-bool IsScriptingAttribute(std::string_view name) {
-  static constexpr std::string_view kScripting[] = {"_skipIf",    "_successIf", "_failureIf",
-                                                    "_while",     "_onSuccess", "_onFailure",
-                                                    "_onHalted",  "_post"};
-  return std::find(std::begin(kScripting), std::end(kScripting), name) != std::end(kScripting);
-}
 
 int ChildCount(const XMLElement* e) {
   int n = 0;
@@ -57,6 +54,19 @@ std::vector<XmlAttr> ReadAttributes(const XMLElement* e) {
   return out;
 }
 
+// Tree IDs: an identifier, also allowing '-' and '.' (file-like names BT.CPP users write).
+bool IsValidTreeId(std::string_view id) {
+  if (id.empty()) return false;
+  const char f = id.front();
+  if (!((f >= 'a' && f <= 'z') || (f >= 'A' && f <= 'Z') || f == '_')) return false;
+  for (char c : id) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '-' || c == '.';
+    if (!ok) return false;
+  }
+  return true;
+}
+
 std::string Join(const std::vector<std::string>& ids, const char* separator) {
   std::string s;
   for (const std::string& id : ids) s += (s.empty() ? "" : separator) + id;
@@ -70,30 +80,101 @@ TreeCompiler::TreeCompiler(const Factory& factory, std::string source)
   out_->source = std::move(source);
 }
 
+TreeCompiler::~TreeCompiler() = default;
+
 Status TreeCompiler::Error(int line, const std::string& message) const {
   return InvalidArgumentError(out_->Where(std::max(line, 1)) + message);
 }
 
-StatusOr<std::unique_ptr<CompiledTree>> TreeCompiler::Compile(std::string_view xml) {
-  tinyxml2::XMLDocument doc;
-  if (doc.Parse(xml.data(), xml.size()) != tinyxml2::XML_SUCCESS) {
-    const char* what = doc.ErrorStr();
-    return Error(doc.ErrorLineNum(), std::string("malformed XML: ") + (what ? what : "unknown"));
+StatusOr<std::vector<std::string>> ListBehaviorTrees(std::string_view xml,
+                                                     const std::string& source) {
+  Factory none;
+  TreeCompiler compiler(none, source);
+  std::vector<std::string> ids;
+  BTRL_RETURN_IF_ERROR(compiler.LoadOnly(xml, &ids));
+  return ids;
+}
+
+Status TreeCompiler::LoadOnly(std::string_view xml, std::vector<std::string>* ids) {
+  std::vector<std::string> stack;
+  BTRL_RETURN_IF_ERROR(LoadDocument(std::string(xml), out_->source, true, 0, &stack));
+  *ids = tree_order_;
+  return Status::Ok();
+}
+
+StatusOr<std::unique_ptr<CompiledTree>> TreeCompiler::Compile(std::string_view xml,
+                                                              const std::string& main_id) {
+  std::vector<std::string> stack;
+  const bool has_main_doc = !xml.empty() || factory_.documents().empty();
+  if (has_main_doc) {
+    BTRL_RETURN_IF_ERROR(LoadDocument(std::string(xml), out_->source, true, 0, &stack));
   }
-  const XMLElement* root = doc.RootElement();
-  if (root == nullptr) return Error(1, "malformed XML: no document element");
-  BTRL_RETURN_IF_ERROR(CollectTrees(root));
-  // Check every tree on its own first, so an error in a tree that is not executed is still
-  // reported; then build the executed one.
+  const size_t own_trees = tree_order_.size();
+  // Trees registered in the factory are available as SubTrees (and by ID); the main document's
+  // own trees win no tie: a duplicated ID is an error, as in BT.CPP.
+  for (const auto& d : factory_.documents()) {
+    stack.clear();
+    BTRL_RETURN_IF_ERROR(LoadDocument(d->text, d->source, false, 0, &stack));
+  }
+  out_->compile_doc = 0;
+  std::string main = main_id;
+  if (main.empty() && has_main_doc) main = doc_mains_.front();
+  if (main.empty()) {
+    if (own_trees == 1) {
+      main = tree_order_.front();
+    } else if (!has_main_doc && tree_order_.size() == 1) {
+      main = tree_order_.front();
+    } else {
+      std::vector<std::string> own(tree_order_.begin(),
+                                   tree_order_.begin() + (has_main_doc ? own_trees : tree_order_.size()));
+      return Error(1, "the document defines " + std::to_string(own.size()) +
+                          " BehaviorTrees (" + Join(own, ", ") +
+                          ") but no main_tree_to_execute: set it, or name the tree to create");
+    }
+  }
+  if (trees_.count(main) == 0) {
+    return Error(1, "no BehaviorTree \"" + main + "\" (defined: " + Join(tree_order_, ", ") + ")");
+  }
+  out_->main_tree = main;
+  // Check every tree of the main document on its own first, so an error in a tree that is not
+  // executed is still reported; then build the executed one.
   for (const std::string& id : tree_order_) {
-    if (id != out_->main_tree) BTRL_RETURN_IF_ERROR(ExpandTree(id));
+    if (id != out_->main_tree && trees_.at(id).checked) BTRL_RETURN_IF_ERROR(ExpandTree(id));
   }
   BTRL_RETURN_IF_ERROR(ExpandTree(out_->main_tree));
+  BTRL_RETURN_IF_ERROR(FinishScripts());
   binder_.Finish();
+  for (size_t i = 0; i < out_->nodes.size(); ++i) {
+    CompiledNode& n = out_->nodes[i];
+    if (n.kind != NodeKind::kSetBlackboard || n.slots[1] >= 0) continue;
+    const SlotDef& target = out_->slots[n.slots[0]];
+    auto v = ParsePortValue(target.type, n.texts[1]);
+    if (!v.ok()) {
+      return InvalidArgumentError(out_->Where(n) + "SetBlackboard value \"" + n.texts[1] +
+                                  "\" for entry '" + target.key + "' (" +
+                                  PortTypeName(target.type) + "): " + v.status().message());
+    }
+    n.values.assign(1, std::move(v).value());
+  }
+  out_->compile_doc = 0;
   return std::move(out_);
 }
 
-Status TreeCompiler::CollectTrees(const XMLElement* root) {
+Status TreeCompiler::LoadDocument(std::string text, const std::string& source, bool checked,
+                                  int depth, std::vector<std::string>* include_stack) {
+  const int doc_index = static_cast<int>(out_->sources.size());
+  if (doc_index >= 1000) return InvalidArgumentError(source + ": too many documents");
+  out_->sources.push_back(source);
+  out_->compile_doc = doc_index;
+  auto doc = std::make_unique<tinyxml2::XMLDocument>();
+  if (doc->Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS) {
+    const char* what = doc->ErrorStr();
+    return Error(doc->ErrorLineNum(), std::string("malformed XML: ") + (what ? what : "unknown"));
+  }
+  const XMLElement* root = doc->RootElement();
+  docs_.push_back(std::move(doc));
+  doc_mains_.emplace_back();
+  if (root == nullptr) return Error(1, "malformed XML: no document element");
   if (std::string_view(root->Name()) != "root") {
     return Error(root->GetLineNum(), std::string("the document element must be <root>, got <") +
                                          root->Name() + ">");
@@ -104,54 +185,139 @@ Status TreeCompiler::CollectTrees(const XMLElement* root) {
                                          "\": btrl reads BehaviorTree.CPP v4 XML "
                                          "(BTCPP_format=\"4\")");
   }
+  if (const char* main = root->Attribute("main_tree_to_execute"); main != nullptr) {
+    doc_mains_[doc_index] = main;
+  }
+  std::vector<std::string> defined;
   for (const XMLElement* e = root->FirstChildElement(); e != nullptr; e = e->NextSiblingElement()) {
+    out_->compile_doc = doc_index;
     const std::string_view tag = e->Name();
-    if (tag == "TreeNodesModel") continue;
+    if (tag == "TreeNodesModel") {
+      for (const XMLElement* m = e->FirstChildElement(); m != nullptr; m = m->NextSiblingElement()) {
+        if (std::string_view(m->Name()) != "SubTree") continue;
+        const char* id = m->Attribute("ID");
+        if (id == nullptr) continue;
+        std::vector<ModelPort> ports;
+        for (const XMLElement* p = m->FirstChildElement(); p != nullptr; p = p->NextSiblingElement()) {
+          const char* name = p->Attribute("name");
+          if (name == nullptr) continue;
+          ModelPort port;
+          port.name = name;
+          if (const char* d = p->Attribute("default"); d != nullptr) {
+            port.default_value = d;
+            port.has_default = true;
+          }
+          // A learnable blackboard entry: its description is learn(lo, hi) (btrl's BT.CPP-
+          // loadable form of learnable ports; see tree.h).
+          if (const char* text = p->GetText(); text != nullptr) {
+            const std::string_view t = Trim(text);
+            if (t.substr(0, 6) == "learn(") learnable_[id][name] = std::string(t);
+          }
+          ports.push_back(std::move(port));
+        }
+        subtree_models_[id] = std::move(ports);
+      }
+      continue;
+    }
     if (tag == "include") {
-      return Error(e->GetLineNum(), "<include> is not supported: put every tree in one file");
+      if (e->Attribute("ros_pkg") != nullptr) {
+        return Error(e->GetLineNum(), "<include ros_pkg=...> needs ROS; btrl resolves only "
+                                      "paths (relative to the including file)");
+      }
+      const char* path = e->Attribute("path");
+      if (path == nullptr || *path == '\0') {
+        return Error(e->GetLineNum(), "<include> needs a path attribute");
+      }
+      std::filesystem::path p(path);
+      if (p.is_relative()) {
+        const std::filesystem::path base = std::filesystem::path(source).parent_path();
+        p = base / p;
+      }
+      std::error_code ec;
+      std::filesystem::path canonical = std::filesystem::weakly_canonical(p, ec);
+      if (ec) canonical = p.lexically_normal();
+      const std::string key = canonical.string();
+      if (std::find(include_stack->begin(), include_stack->end(), key) != include_stack->end() ||
+          key == std::filesystem::weakly_canonical(source, ec).string()) {
+        return Error(e->GetLineNum(), "<include path=\"" + std::string(path) +
+                                          "\"> includes itself, directly or indirectly (" +
+                                          Join(*include_stack, " -> ") + ")");
+      }
+      if (depth >= kMaxIncludeDepth) return Error(e->GetLineNum(), "includes nested too deeply");
+      std::ifstream in(p, std::ios::binary);
+      if (!in) {
+        return Error(e->GetLineNum(), "<include path=\"" + std::string(path) +
+                                          "\">: cannot open " + p.string());
+      }
+      std::ostringstream content;
+      content << in.rdbuf();
+      include_stack->push_back(key);
+      BTRL_RETURN_IF_ERROR(LoadDocument(content.str(), p.string(), checked, depth + 1,
+                                        include_stack));
+      include_stack->pop_back();
+      continue;
     }
     if (tag != "BehaviorTree") {
       return Error(e->GetLineNum(), "unexpected <" + std::string(tag) +
-                                        "> under <root>: expected <BehaviorTree> or "
+                                        "> under <root>: expected <BehaviorTree>, <include> or "
                                         "<TreeNodesModel>");
     }
-    const char* id = e->Attribute("ID");
-    if (id == nullptr || *id == '\0') {
-      return Error(e->GetLineNum(), "<BehaviorTree> needs an ID attribute");
+    std::string id;
+    if (const char* a = e->Attribute("ID"); a != nullptr) {
+      id = a;
+      if (id.empty()) return Error(e->GetLineNum(), "<BehaviorTree ID=\"\">: the ID is empty");
+      if (!IsValidTreeId(id)) {
+        return Error(e->GetLineNum(), "BehaviorTree ID \"" + id +
+                                          "\" is malformed: use letters, digits, '_', '-' and "
+                                          "'.', starting with a letter or '_'");
+      }
+      if (IsReservedId(id)) {
+        return Error(e->GetLineNum(), "BehaviorTree ID \"" + id +
+                                          "\" is reserved (a built-in node or an XML keyword)");
+      }
+    } else {
+      // BT.CPP names an anonymous tree "BehaviorTree_<n>"; alone in its document it is the main one.
+      id = "BehaviorTree_" + std::to_string(anonymous_++);
     }
-    if (!trees_.emplace(id, e).second) {
-      return Error(e->GetLineNum(), std::string("BehaviorTree ID \"") + id + "\" is defined twice");
+    if (trees_.count(id) != 0) {
+      const TreeDef& first = trees_.at(id);
+      return Error(e->GetLineNum(), "BehaviorTree ID \"" + id + "\" is defined twice (also in " +
+                                        out_->sources[first.doc] + ":" +
+                                        std::to_string(first.element->GetLineNum()) + ")");
     }
-    tree_order_.push_back(id);
     if (const int n = ChildCount(e); n != 1) {
-      return Error(e->GetLineNum(), std::string("BehaviorTree \"") + id +
+      return Error(e->GetLineNum(), "BehaviorTree \"" + id +
                                         "\" must have exactly one root node, has " +
                                         std::to_string(n));
     }
+    trees_.emplace(id, TreeDef{e, doc_index, checked});
+    tree_order_.push_back(id);
+    defined.push_back(id);
   }
-  if (trees_.empty()) return Error(root->GetLineNum(), "no <BehaviorTree> in the document");
-  if (const char* main = root->Attribute("main_tree_to_execute"); main != nullptr) {
-    if (trees_.count(main) == 0) {
-      return Error(root->GetLineNum(), std::string("main_tree_to_execute=\"") + main +
-                                           "\" names no BehaviorTree (defined: " +
-                                           Join(tree_order_, ", ") + ")");
-    }
-    out_->main_tree = main;
-  } else if (trees_.size() == 1) {
-    out_->main_tree = tree_order_.front();
-  } else {
-    return Error(root->GetLineNum(), "the document defines " + std::to_string(trees_.size()) +
-                                         " BehaviorTrees (" + Join(tree_order_, ", ") +
-                                         ") but no main_tree_to_execute");
+  out_->compile_doc = doc_index;
+  if (depth == 0 && tree_order_.empty()) {
+    return Error(root->GetLineNum(), "no <BehaviorTree> in the document");
   }
+  if (!doc_mains_[doc_index].empty() && depth == 0 && checked &&
+      trees_.count(doc_mains_[doc_index]) == 0) {
+    return Error(root->GetLineNum(), "main_tree_to_execute=\"" + doc_mains_[doc_index] +
+                                         "\" names no BehaviorTree (defined: " +
+                                         Join(tree_order_, ", ") + ")");
+  }
+  // A single anonymous tree is its document's main tree.
+  if (doc_mains_[doc_index].empty() && defined.size() == 1) doc_mains_[doc_index] = defined[0];
   return Status::Ok();
 }
 
 Status TreeCompiler::ExpandTree(const std::string& id) {
   out_->nodes.clear();
+  out_->scripts.clear();
+  out_->conditions.clear();
   binder_.Reset();
   subtree_stack_.assign(1, id);
-  const XMLElement* top = trees_.at(id)->FirstChildElement();
+  const TreeDef& def = trees_.at(id);
+  out_->compile_doc = def.doc;
+  const XMLElement* top = def.element->FirstChildElement();
   BTRL_ASSIGN_OR_RETURN(int32_t root, Expand(top, PortBinder::kRootScope, id + "/" + Segment(top), 0));
   BTRL_CHECK_EQ(root, 0);
   return Status::Ok();
@@ -210,6 +376,19 @@ StatusOr<int32_t> TreeCompiler::Expand(const XMLElement* e, int scope, std::stri
   if (category == NodeCategory::kControl && children == 0) {
     return Error(line, "control node " + id_str + " must have at least one child");
   }
+  if (builtin != nullptr && builtin->min_children >= 0 &&
+      (children < builtin->min_children ||
+       (builtin->max_children >= 0 && children > builtin->max_children))) {
+    const std::string want =
+        builtin->max_children == builtin->min_children
+            ? "exactly " + std::to_string(builtin->min_children)
+            : builtin->max_children < 0
+                  ? "at least " + std::to_string(builtin->min_children)
+                  : std::to_string(builtin->min_children) + " or " +
+                        std::to_string(builtin->max_children);
+    return Error(line, id_str + " must have " + want + " children, has " +
+                           std::to_string(children));
+  }
 
   const int32_t index = static_cast<int32_t>(out_->nodes.size());
   out_->nodes.emplace_back();
@@ -222,7 +401,10 @@ StatusOr<int32_t> TreeCompiler::Expand(const XMLElement* e, int scope, std::stri
   node.ports = builtin ? &builtin->ports : &manifest->ports;
   node.manifest = std::move(manifest);
 
+  node.doc = static_cast<int16_t>(out_->compile_doc);
+
   std::vector<XmlAttr> port_attrs;
+  std::vector<XmlAttr> raw_attrs;
   for (const XmlAttr& a : attrs) {
     if (a.name == "name") {
       if (!a.value.empty()) node.name = std::string(a.value);
@@ -232,16 +414,30 @@ StatusOr<int32_t> TreeCompiler::Expand(const XMLElement* e, int scope, std::stri
                                std::string(tag) + ">");
       }
     } else if (a.name.front() == '_') {
-      if (IsScriptingAttribute(a.name)) {
-        return Error(line, "attribute '" + std::string(a.name) +
-                               "': BT.CPP scripted pre/post conditions are not supported");
-      }
+      // _description, _uid, _fullpath (Groot), and the scripted conditions (below).
+    } else if (builtin != nullptr &&
+               std::find(builtin->raw.begin(), builtin->raw.end(), a.name) != builtin->raw.end()) {
+      raw_attrs.push_back(a);
     } else {
       port_attrs.push_back(a);
     }
   }
+  // A port reading a learnable entry of this tree ({theta_1_dx} declared learn(lo, hi) in the
+  // tree's TreeNodesModel <SubTree> model) is bound as if learn(lo, hi) were written on it.
+  if (auto l = learnable_.find(subtree_stack_.back()); l != learnable_.end()) {
+    for (XmlAttr& a : port_attrs) {
+      std::string key;
+      bool root = false;
+      if (!ParseBlackboardRef(a.value, &key, &root) || root) continue;
+      if (auto bounds = l->second.find(key); bounds != l->second.end()) a.value = bounds->second;
+    }
+  }
   BTRL_RETURN_IF_ERROR(binder_.BindNode(&node, port_attrs, scope));
   BTRL_RETURN_IF_ERROR(CheckLiteralArgs(node, children));
+  if (builtin != nullptr && !builtin->raw.empty()) {
+    BTRL_RETURN_IF_ERROR(BindRaw(&out_->nodes[index], raw_attrs, scope));
+  }
+  BTRL_RETURN_IF_ERROR(BindConditions(&out_->nodes[index], attrs, scope));
   BTRL_RETURN_IF_ERROR(ExpandChildren(e, index, scope, depth));
   return index;
 }
@@ -273,7 +469,7 @@ StatusOr<int32_t> TreeCompiler::ExpandSubTree(const XMLElement* e,
   }
   auto tree = trees_.find(id);
   if (tree == trees_.end()) {
-    return Error(line, std::string("unknown SubTree ID \"") + id + "\" (this file defines: " +
+    return Error(line, std::string("unknown SubTree ID \"") + id + "\" (defined: " +
                            Join(tree_order_, ", ") + ")");
   }
   if (std::find(subtree_stack_.begin(), subtree_stack_.end(), id) != subtree_stack_.end()) {
@@ -294,12 +490,18 @@ StatusOr<int32_t> TreeCompiler::ExpandSubTree(const XMLElement* e,
     if (a.name == "name") {
       if (!a.value.empty()) name = std::string(a.value);
     } else if (a.name.front() == '_') {
-      if (IsScriptingAttribute(a.name)) {
-        return Error(line, "attribute '" + std::string(a.name) +
-                               "': BT.CPP scripted pre/post conditions are not supported");
-      }
+      // _autoremap (above), the scripted conditions (below), Groot's _description / _uid.
     } else {
       BTRL_RETURN_IF_ERROR(binder_.AddRemap(sub_scope, a, line));
+    }
+  }
+  // TreeNodesModel <SubTree> port defaults, for the ports this SubTree element does not remap.
+  if (auto model = subtree_models_.find(id); model != subtree_models_.end()) {
+    for (const ModelPort& p : model->second) {
+      if (!p.has_default) continue;
+      bool given = false;
+      for (const XmlAttr& a : attrs) given = given || a.name == p.name;
+      if (!given) BTRL_RETURN_IF_ERROR(binder_.AddRemap(sub_scope, XmlAttr{p.name, p.default_value}, line));
     }
   }
 
@@ -313,10 +515,15 @@ StatusOr<int32_t> TreeCompiler::ExpandSubTree(const XMLElement* e,
     node.path = path;
     node.line = line;
     node.ports = &NoPorts();
+    node.doc = static_cast<int16_t>(out_->compile_doc);
   }
-  const XMLElement* top = tree->second->FirstChildElement();
+  BTRL_RETURN_IF_ERROR(BindConditions(&out_->nodes[index], attrs, scope));
+  const XMLElement* top = tree->second.element->FirstChildElement();
   subtree_stack_.push_back(id);
+  const int saved_doc = out_->compile_doc;
+  out_->compile_doc = tree->second.doc;
   auto child = Expand(top, sub_scope, path + "/" + Segment(top), depth + 1);
+  out_->compile_doc = saved_doc;
   subtree_stack_.pop_back();
   if (!child.ok()) return child.status();
   out_->nodes[index].children.push_back(*child);
