@@ -17,7 +17,7 @@ trap '[ -n "$UP" ] && kill -TERM $UP 2>/dev/null; wait 2>/dev/null; rm -rf "$T"'
 fails=0
 pass() { echo "ok   $1"; }
 fail() { echo "FAIL $1"; fails=$((fails + 1)); }
-D=$(( 200 + $$ % 30 ))
+D=$(( 190 + $$ % 40 ))  # service_e2e.sh uses 100..177
 
 cat >"$T/one.pbtxt" <<'CFG'
 name: "peers"

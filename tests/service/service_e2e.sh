@@ -23,7 +23,8 @@ trap cleanup EXIT
 fails=0
 pass() { echo "ok   $1"; }
 fail() { echo "FAIL $1"; fails=$((fails + 1)); }
-BASE_DOMAIN=$(( 120 + ($$ % 40) * 2 ))
+# Domains 100..177 (peers_e2e.sh uses 190..229), so tests that run in parallel never meet.
+BASE_DOMAIN=$(( 100 + ($$ % 5) * 16 ))
 
 cat >"$T/one.pbtxt" <<'CFG'
 name: "e2e-one"
