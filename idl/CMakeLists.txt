@@ -1,9 +1,10 @@
-# btrl_proto: protobuf schemas (sweep configs users write, the checkpoint layout), compiled with
+# btrl_proto: protobuf schemas (sweep configs users write, the checkpoint layout, the scheduler's
+# status file), compiled with
 # protoc at build time into the build tree as idl/<name>.pb.{h,cc} (include "idl/<name>.pb.h").
 
 find_package(Protobuf REQUIRED)
 
-set(BTRL_PROTOS sweep_config checkpoint)
+set(BTRL_PROTOS sweep_config checkpoint service_status)
 set(BTRL_PROTO_SRCS)
 file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/idl)
 foreach(p ${BTRL_PROTOS})

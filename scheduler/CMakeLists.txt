@@ -4,6 +4,10 @@ add_library(btrl_scheduler_policy policy/run_progress.cc policy/placement.cc)
 target_link_libraries(btrl_scheduler_policy PUBLIC btrl_common)
 btrl_test(NAME scheduler_policy_test SOURCES policy/run_progress_test.cc LIBS btrl_scheduler_policy)
 
+# scheduler/records: the rows a sweep starts with (the scheduler's and `btrl train --db`'s).
+add_library(btrl_sweep_records records/sweep_records.cc)
+target_link_libraries(btrl_sweep_records PUBLIC btrl_storage btrl_config btrl_rollout btrl_common)
+
 add_library(btrl_scheduler app/scheduler_service.cc)
-target_link_libraries(btrl_scheduler PUBLIC btrl_scheduler_policy btrl_run_setup btrl_storage btrl_config
-  btrl_dds btrl_proto btrl_common)
+target_link_libraries(btrl_scheduler PUBLIC btrl_scheduler_policy btrl_sweep_records btrl_run_setup btrl_storage
+  btrl_config btrl_dds btrl_proto btrl_common)

@@ -133,14 +133,16 @@ StatusOr<std::vector<SweepInfo>> ResultReader::Sweeps(const RunFilter& f) {
   std::string sql =
       "SELECT s.id, s.name, s.config_text, s.created_at, s.finished_at, "
       "(SELECT count(*) FROM runs r WHERE r.sweep_id = s.id), "
-      "(SELECT count(*) FROM runs r WHERE r.sweep_id = s.id AND r.status = 'finished') "
+      "(SELECT count(*) FROM runs r WHERE r.sweep_id = s.id AND r.status = 'finished'), s.stopped_at "
       "FROM sweeps s";
   const Where runs = RunWhere(f, "r.");
   if (!runs.args.empty()) sql += " WHERE s.id IN (SELECT r.sweep_id FROM runs r" + runs.sql + ")";
   std::vector<SweepInfo> out;
   BTRL_RETURN_IF_ERROR(ForEachRow(*conn_, sql + " ORDER BY s.id", runs, [&](const Statement& st) {
-    out.push_back({st.Int(0), st.Text(1), st.Text(2), st.Text(3), st.Text(4),
-                   static_cast<int>(st.Int(5)), static_cast<int>(st.Int(6))});
+    SweepInfo s{st.Int(0), st.Text(1), st.Text(2), st.Text(3), st.Text(4), st.Text(7)};
+    s.runs = static_cast<int>(st.Int(5));
+    s.runs_finished = static_cast<int>(st.Int(6));
+    out.push_back(std::move(s));
     return Status::Ok();
   }));
   return out;

@@ -53,6 +53,7 @@ struct SweepInfo {
   std::string config_text;  // verbatim
   std::string created_at;
   std::string finished_at;  // empty while running
+  std::string stopped_at;   // empty unless `btrl sweep stop` stopped it
   int runs = 0;             // runs in the sweep
   int runs_finished = 0;
 };

@@ -135,6 +135,15 @@ Status ResultStore::FinishSweep(int64_t sweep) {
   return Status::Ok();
 }
 
+Status ResultStore::SetSweepStopped(int64_t sweep, bool stopped) {
+  std::lock_guard<std::mutex> lock(mu_);
+  BTRL_ASSIGN_OR_RETURN(Statement st, conn_->Cached(std::string("UPDATE sweeps SET stopped_at = ") +
+                                                    (stopped ? kNow : "NULL") + " WHERE id = ?1"));
+  BTRL_RETURN_IF_ERROR(st.Bind(1, sweep).Run());
+  if (conn_->Changes() == 0) return NotFoundError("sweep " + std::to_string(sweep) + " does not exist");
+  return Status::Ok();
+}
+
 StatusOr<int64_t> ResultStore::FindOrCreateRun(const RunRecord& r) {
   if (r.task.empty() || r.method.empty()) return InvalidArgumentError("a run needs a task and a method");
   if (r.num_contexts < 1 || r.num_actions < 0 || r.seed_index < 0) {

@@ -67,6 +67,8 @@ class ResultStore {
   StatusOr<int64_t> CreateSweep(const std::string& name, const std::string& config_text);
   // Sets sweeps.finished_at.
   Status FinishSweep(int64_t sweep);
+  // Records `btrl sweep stop` (stopped) or `resume` (not stopped); NotFound for an unknown sweep.
+  Status SetSweepStopped(int64_t sweep, bool stopped);
 
   // The run with r's key (sweep, task, method, contexts, K, seed index), created as 'pending' if
   // new. An existing run must have the same seed and seeds_json (kFailedPrecondition otherwise).

@@ -195,10 +195,17 @@ JOIN point p USING (sweep_id, task, method, num_contexts, num_actions, episode)
 GROUP BY c.sweep_id, c.task, c.method, c.num_contexts, c.num_actions, c.episode;
 )sql";
 
+// Version 2: a sweep stopped by `btrl sweep stop` stays stopped when the scheduler restarts.
+constexpr const char* kMigration2 = R"sql(
+-- stopped_at: when `btrl sweep stop` stopped the sweep; NULL while it runs (or after a resume).
+ALTER TABLE sweeps ADD COLUMN stopped_at TEXT;
+)sql";
+
 constexpr Migration kMigrations[] = {
     {1, "sweeps, runs, contexts, episodes, curve, evaluations, checkpoints, replay_log, workers; "
         "aggregate views",
      kMigration1},
+    {2, "sweeps.stopped_at (a stopped sweep survives a scheduler restart)", kMigration2},
 };
 static_assert(sizeof(kMigrations) / sizeof(kMigrations[0]) == kSchemaVersion,
               "one migration per schema version");

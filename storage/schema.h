@@ -20,7 +20,7 @@ namespace btrl::storage {
 inline constexpr int32_t kApplicationId = 0x6274726c;
 
 // The schema version this code writes and reads.
-inline constexpr int kSchemaVersion = 1;
+inline constexpr int kSchemaVersion = 2;
 
 struct Migration {
   int version;              // the version it produces

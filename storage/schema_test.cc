@@ -159,7 +159,7 @@ TEST(SchemaTest, WriterBacksUpANonEmptyOlderDatabaseBeforeMigrating) {
               "PRAGMA application_id = " + std::to_string(kApplicationId));
   auto reader = ResultReader::Open(db);
   ASSERT_FALSE(reader.ok());
-  EXPECT_NE(reader.status().message().find("schema version 0 is older than this btrl (1); run `btrl db migrate --db " + db),
+  EXPECT_NE(reader.status().message().find("schema version 0 is older than this btrl (" + std::to_string(kSchemaVersion) + "); run `btrl db migrate --db " + db),
             std::string::npos) << reader.status();
   {
     auto store = ResultStore::Open(db);

@@ -10,7 +10,9 @@
 // Stable-Baselines3's "after learning_starts, gradient_steps updates per environment step" is
 // Sb3(learning_starts, gradient_steps): min_size = learning_starts + 1, min_diff =
 // (min_size - 1) * spi and max_diff = min_diff + spi, so each insert past the warm-up allows exactly
-// spi samples and the next insert waits until they are taken.
+// spi samples and the next insert waits until they are taken. Sb3(..., max_lag = k) lets up to
+// k inserts' samples stay owed (max_diff = min_diff + spi * (k + 1)): a learner that acts before
+// it trains (max_policy_lag k) can still insert.
 //
 // Thread safety: none; guard it with the table's lock.
 #pragma once
@@ -34,12 +36,15 @@ class RateLimiter {
  public:
   explicit RateLimiter(const RateLimiterOptions& options);
 
-  // SB3's schedule (see the header comment); gradient_steps may be 0 (never sample).
-  static RateLimiterOptions Sb3(int64_t learning_starts, int gradient_steps);
+  // SB3's schedule (see the header comment); gradient_steps may be 0 (never sample). max_lag:
+  // inserts whose samples may still be owed when the next one comes.
+  static RateLimiterOptions Sb3(int64_t learning_starts, int gradient_steps, int max_lag = 0);
 
   const RateLimiterOptions& options() const { return options_; }
   bool CanInsert() const;
   bool CanSample() const;
+  // How many samples may be taken now (CanSample() is SamplesAllowed() > 0).
+  int64_t SamplesAllowed() const;
   void Inserted() { ++inserts_; }
   void Sampled() { ++samples_; }
 

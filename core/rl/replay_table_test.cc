@@ -44,6 +44,22 @@ TEST(RateLimiterTest, BlocksInsertsUntilTheDueSamplesAreTaken) {
   EXPECT_FALSE(l.CanSample());
 }
 
+TEST(RateLimiterTest, MaxLagLetsThatManyInsertsOweTheirSamples) {
+  RateLimiter l(RateLimiter::Sb3(/*learning_starts=*/1, /*gradient_steps=*/2, /*max_lag=*/2));
+  l.Inserted();  // warm-up
+  EXPECT_EQ(l.SamplesAllowed(), 0);
+  for (int owed = 1; owed <= 3; ++owed) {
+    ASSERT_TRUE(l.CanInsert()) << "insert with " << owed - 1 << " inserts owing";
+    l.Inserted();
+    EXPECT_EQ(l.SamplesAllowed(), 2 * owed);
+  }
+  EXPECT_FALSE(l.CanInsert()) << "a fourth insert would exceed the lag of 2 owing inserts";
+  l.Sampled();
+  l.Sampled();
+  EXPECT_TRUE(l.CanInsert());
+  EXPECT_EQ(l.SamplesAllowed(), 4);
+}
+
 TEST(RateLimiterTest, ZeroGradientStepsNeverSamples) {
   RateLimiter l(RateLimiter::Sb3(0, 0));
   for (int i = 0; i < 5; ++i) {

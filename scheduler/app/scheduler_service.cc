@@ -15,10 +15,15 @@
 #include <variant>
 
 #include "core/common/logging.h"
+#include <google/protobuf/util/json_util.h>
+
 #include "idl/checkpoint.pb.h"
+#include "idl/service_status.pb.h"
 #include "idl/dds/btrlPubSubTypes.h"
 #include "scheduler/policy/placement.h"
 #include "scheduler/policy/run_progress.h"
+#include "scheduler/records/sweep_records.h"
+#include "services/common/checkpoint_chunks.h"
 #include "services/common/process.h"
 #include "services/common/topics.h"
 #include "services/config/run_spec.h"
@@ -45,23 +50,6 @@ msg::EpisodeMode ModeOf(WorkKind k) {
   }
 }
 
-std::string JsonEscape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) continue;
-    o += c;
-  }
-  return o;
-}
-
-struct Assembly {
-  uint32_t num_chunks = 0, received = 0;
-  std::vector<std::string> parts;
-  uint64_t state_bytes = 0;
-  int64_t first_row = 0, total_rows = 0;
-};
-
 struct RunState {
   int64_t id = 0, sweep_id = 0;
   config::RunSpec spec;
@@ -75,7 +63,7 @@ struct RunState {
   uint64_t epoch = 0;
   bool ready = false;
   bool started = false;
-  std::map<int64_t, Assembly> chunks;  // by episodes_done
+  std::map<int64_t, dds::ChunkAssembly> chunks;  // by episodes_done
   std::map<WorkItem, int> failures;
   std::string last_error;
 };
@@ -272,6 +260,7 @@ Status SchedulerService::Impl::LoadUnfinished() {
     SweepState& s = sweeps_[sw.id];
     s.id = sw.id;
     s.name = sw.name;
+    s.stopped = !sw.stopped_at.empty();  // `btrl sweep stop` outlives a scheduler restart
     s.started = service::MonotonicSeconds();
     for (const storage::RunInfo& ri : runs) {
       if (ri.status == "finished" || ri.status == "failed") {
@@ -289,7 +278,10 @@ Status SchedulerService::Impl::LoadUnfinished() {
         BTRL_LOG(WARNING) << "scheduler: run " << ri.id << " cannot resume: " << st;
       }
     }
-    BTRL_LOG(INFO) << "scheduler: sweep " << sw.id << " (" << sw.name << ") resumes with " << s.runs.size() << " runs";
+    BTRL_LOG(INFO) << "scheduler: sweep " << sw.id << " (" << sw.name << ") "
+                   << (s.stopped ? "is stopped (since " + sw.stopped_at + "; `btrl sweep resume` continues it)"
+                                 : "resumes")
+                   << " with " << s.runs.size() << " runs";
   }
   return Status::Ok();
 }
@@ -302,17 +294,14 @@ StatusOr<int64_t> SchedulerService::Impl::Launch(const std::string& text, const 
     BTRL_ASSIGN_OR_RETURN(train::TrainOptions o, train::TrainOptionsFor(loaded.config, spec));
     BTRL_RETURN_IF_ERROR(train::BuildRunSetup(o).status());
   }
-  BTRL_ASSIGN_OR_RETURN(int64_t sweep, store_->CreateSweep(loaded.config.name(), text));
+  BTRL_ASSIGN_OR_RETURN(SweepRows rows, RecordSweep(store_.get(), loaded.config.name(), text, specs));
+  const int64_t sweep = rows.sweep;
   SweepState& s = sweeps_[sweep];
   s.id = sweep;
   s.name = loaded.config.name();
   s.started = service::MonotonicSeconds();
-  for (const config::RunSpec& spec : specs) {
-    const rollout::SeedPlan seeds = rollout::DeriveSeeds(spec.seed, spec.num_contexts);
-    storage::RunRecord rec{sweep, spec.task, spec.method, spec.num_contexts, spec.num_actions, spec.seed_index,
-                           spec.seed, rollout::SeedsJson(spec.seed, seeds)};
-    BTRL_ASSIGN_OR_RETURN(int64_t run, store_->FindOrCreateRun(rec));
-    BTRL_RETURN_IF_ERROR(AddRun(sweep, run, spec, loaded.config));
+  for (size_t i = 0; i < specs.size(); ++i) {
+    BTRL_RETURN_IF_ERROR(AddRun(sweep, rows.runs[i], specs[i], loaded.config));
   }
   BTRL_LOG(INFO) << "scheduler: sweep " << sweep << " (" << s.name << ") launched with " << specs.size() << " runs";
   return sweep;
@@ -355,6 +344,9 @@ void SchedulerService::Impl::Handle(const msg::SweepRequest& r) {
         return Reply(r, msg::REPLY_REJECTED, "no unfinished sweep " + std::to_string(r.sweep_id()), 0);
       }
       const bool stop = r.command() == msg::SWEEP_STOP;
+      if (Status st = store_->SetSweepStopped(r.sweep_id(), stop); !st.ok()) {
+        return Reply(r, msg::REPLY_REJECTED, "cannot record the " + std::string(stop ? "stop" : "resume") + ": " + st.message(), 0);
+      }
       it->second.stopped = stop;
       if (stop) {
         for (int64_t id : it->second.runs) {
@@ -472,32 +464,29 @@ void SchedulerService::Impl::Handle(const msg::EpisodeSummary& s) {
 void SchedulerService::Impl::Handle(const msg::CheckpointChunk& c) {
   auto it = runs_.find(c.run_id());
   if (c.protocol() != msg::kProtocolVersion || it == runs_.end() || it->second.epoch != c.run_epoch() ||
-      it->second.progress == nullptr || c.num_chunks() == 0 || c.chunk() >= c.num_chunks()) {
+      it->second.progress == nullptr) {
     return;
   }
   RunState& r = it->second;
-  Assembly& a = r.chunks[c.episodes_done()];
-  if (a.num_chunks == 0) {
-    a.num_chunks = c.num_chunks();
-    a.parts.resize(c.num_chunks());
-    a.state_bytes = c.state_bytes();
-    a.first_row = c.replay_first_row();
-    a.total_rows = c.replay_total_rows();
+  dds::ChunkAssembly& a = r.chunks[c.episodes_done()];
+  const dds::ChunkMeta meta{c.num_chunks(), c.state_bytes(), c.replay_first_row(), c.replay_total_rows()};
+  if (!a.Add(c.chunk(), meta, std::string_view(reinterpret_cast<const char*>(c.data().data()), c.data().size()))) {
+    BTRL_LOG(WARNING) << "scheduler: run " << c.run_id() << ": checkpoint chunk " << c.chunk() << " of "
+                      << c.num_chunks() << " at episode " << c.episodes_done() << " contradicts the others; ignored";
+    return;
   }
-  if (a.parts[c.chunk()].empty() && !c.data().empty()) {
-    a.parts[c.chunk()].assign(reinterpret_cast<const char*>(c.data().data()), c.data().size());
-    ++a.received;
-  }
-  if (a.received < a.num_chunks) return;
-  std::string all;
-  for (const std::string& p : a.parts) all += p;
+  if (!a.complete()) return;
   PendingCheckpoint pc;
   pc.episodes_done = c.episodes_done();
-  pc.learner_state = all.substr(0, std::min<size_t>(a.state_bytes, all.size()));
-  pc.replay_rows = all.size() > a.state_bytes ? all.substr(a.state_bytes) : std::string();
-  pc.replay_first_row = a.first_row;
-  pc.replay_total_rows = a.total_rows;
+  pc.replay_first_row = a.meta().replay_first_row;
+  pc.replay_total_rows = a.meta().replay_total_rows;
+  const bool whole = a.Take(&pc.learner_state, &pc.replay_rows);
   r.chunks.erase(c.episodes_done());
+  if (!whole) {
+    BTRL_LOG(WARNING) << "scheduler: run " << c.run_id() << ": the checkpoint at episode " << c.episodes_done()
+                      << " is shorter than its learner state; ignored";
+    return;
+  }
   r.progress->OfferCheckpoint(std::move(pc));
 }
 
@@ -784,10 +773,9 @@ void SchedulerService::Impl::CommitReady() {
 }
 
 void SchedulerService::Impl::PublishStatus(double now) {
-  std::ostringstream js;
-  js << "{\"scheduler_pid\":" << getpid() << ",\"updated_unix\":" << service::WallNanos() / 1000000000ull
-     << ",\"sweeps\":[";
-  bool first_sweep = true;
+  status::ServiceStatus file;
+  file.set_unix_time(static_cast<double>(service::WallNanos()) * 1e-9);
+  file.set_scheduler_pid(getpid());
   for (auto& [sid, s] : sweeps_) {
     msg::SweepStatus st;
     st.protocol(msg::kProtocolVersion);
@@ -829,12 +817,20 @@ void SchedulerService::Impl::PublishStatus(double now) {
     st.wall_s(now - s.started);
     st.rejected_summaries(rejected_summaries_);
     st.rejected_workers(rejected_workers_);
-    js << (first_sweep ? "" : ",") << "{\"id\":" << sid << ",\"name\":\"" << JsonEscape(s.name)
-       << "\",\"runs\":" << s.runs.size() << ",\"pending\":" << pending << ",\"running\":" << running
-       << ",\"done\":" << done << ",\"failed\":" << failed << ",\"stopped\":" << (s.stopped ? "true" : "false")
-       << ",\"episodes_done\":" << episodes << ",\"episodes_total\":" << total << ",\"episodes_per_s\":" << eps
-       << ",\"eta_s\":" << eta << ",\"wall_s\":" << (now - s.started) << "}";
-    first_sweep = false;
+    status::SweepProgress* p = file.add_sweeps();
+    p->set_id(static_cast<int32_t>(sid));
+    p->set_name(s.name);
+    p->set_runs(static_cast<int32_t>(s.runs.size()));
+    p->set_pending(pending);
+    p->set_running(running);
+    p->set_done(done);
+    p->set_failed(failed);
+    p->set_stopped(s.stopped);
+    p->set_episodes_done(static_cast<int32_t>(episodes));
+    p->set_episodes_total(static_cast<int32_t>(total));
+    p->set_episodes_per_s(eps);
+    p->set_eta_s(eta);
+    p->set_wall_s(now - s.started);
     for (const auto& [lid, l] : learners_) {
       msg::SlotLoad sl;
       sl.learner_id(lid);
@@ -853,25 +849,31 @@ void SchedulerService::Impl::PublishStatus(double now) {
     }
     status_w_.Write(st);
   }
-  js << "],\"learners\":[";
-  bool first = true;
   for (const auto& [lid, l] : learners_) {
-    js << (first ? "" : ",") << "{\"id\":\"" << JsonEscape(lid) << "\",\"slots\":" << l.slots
-       << ",\"runs\":" << l.hosted.size() << ",\"gradient_steps_per_s\":" << l.steps_per_s << "}";
-    first = false;
+    status::LearnerLoad* p = file.add_learners();
+    p->set_id(lid);
+    p->set_slots(l.slots);
+    p->set_runs(static_cast<int32_t>(l.hosted.size()));
+    p->set_gradient_steps_per_s(l.steps_per_s);
   }
-  js << "],\"workers\":[";
-  first = true;
   for (const auto& [wid, w] : workers_) {
-    js << (first ? "" : ",") << "{\"id\":\"" << JsonEscape(wid) << "\",\"alive\":" << (w.alive ? "true" : "false")
-       << ",\"busy\":" << w.busy << ",\"episodes\":" << w.episodes_done << "}";
-    first = false;
+    status::WorkerLoad* p = file.add_workers();
+    p->set_id(wid);
+    p->set_alive(w.alive);
+    p->set_busy(w.busy);
+    p->set_episodes(static_cast<int32_t>(w.episodes_done));
   }
-  js << "],\"rejected_summaries\":" << rejected_summaries_ << ",\"rejected_workers\":" << rejected_workers_ << "}\n";
+  file.set_rejected_summaries(static_cast<uint32_t>(rejected_summaries_));
+  file.set_rejected_workers(static_cast<uint32_t>(rejected_workers_));
+  std::string js;
+  google::protobuf::util::JsonPrintOptions jo;
+  jo.preserve_proto_field_names = true;
+  jo.always_print_primitive_fields = true;
+  if (!google::protobuf::util::MessageToJsonString(file, &js, jo).ok()) return;
   const std::string tmp = options_.status_file + ".tmp";
   {
     std::ofstream out(tmp, std::ios::trunc);
-    out << js.str();
+    out << js << "\n";
   }
   std::rename(tmp.c_str(), options_.status_file.c_str());
 }

@@ -7,7 +7,7 @@ target_link_libraries(btrl_cli_light PUBLIC btrl_scheduler btrl_worker_app btrl_
   btrl_config btrl_report btrl_dds btrl_common)
 
 add_library(btrl_cli_ml train_command.cc bench_command.cc learner_command.cc)
-target_link_libraries(btrl_cli_ml PUBLIC btrl_cli_light btrl_learner btrl_runner btrl_train btrl_rl_reference btrl_rl)
+target_link_libraries(btrl_cli_ml PUBLIC btrl_cli_light btrl_sweep_records btrl_learner btrl_runner btrl_train btrl_rl_reference btrl_rl)
 
 add_executable(btrl main.cc)
 target_link_libraries(btrl PRIVATE btrl_cli_light)

@@ -4,6 +4,7 @@
 // in milliseconds, and falls back to the database itself when no scheduler runs.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -14,7 +15,10 @@
 #include <sstream>
 #include <thread>
 
+#include <google/protobuf/util/json_util.h>
+
 #include "idl/dds/btrlPubSubTypes.h"
+#include "idl/service_status.pb.h"
 #include "services/cli/commands.h"
 #include "services/cli/service_flags.h"
 #include "services/common/process.h"
@@ -114,6 +118,15 @@ std::string Duration(double s) {
   return buf;
 }
 
+std::string Bar(double frac) {
+  const int width = 30, filled = std::clamp(static_cast<int>(frac * width), 0, width);
+  std::string bar(width + 2, '.');
+  bar.front() = '[';
+  bar.back() = ']';
+  std::fill_n(bar.begin() + 1, filled, '#');
+  return bar;
+}
+
 void PrintProgress(const msg::SweepStatus& s, bool tty) {
   const double frac = s.episodes_total() > 0 ? static_cast<double>(s.episodes_done()) / s.episodes_total() : 0;
   char line[512];
@@ -125,9 +138,7 @@ void PrintProgress(const msg::SweepStatus& s, bool tty) {
                 static_cast<long long>(s.episodes_total()), s.episodes_per_s(), Duration(s.eta_s()).c_str(),
                 Duration(s.wall_s()).c_str());
   if (tty) {
-    const int width = 30, filled = static_cast<int>(frac * width);
-    std::string bar = "[" + std::string(filled, '#') + std::string(width - filled, '.') + "]";
-    std::fprintf(stderr, "\r%s %3.0f%% %s\x1b[K", bar.c_str(), 100 * frac, line);
+    std::fprintf(stderr, "\r%s %3.0f%% %s\x1b[K", Bar(frac).c_str(), 100 * frac, line);
   } else {
     std::fprintf(stderr, "%s\n", line);
   }
@@ -211,28 +222,36 @@ int StopOrResume(const std::vector<std::string>& args, bool stop) {
   return 0;
 }
 
-int Status(const std::vector<std::string>& args) {
-  std::string db = "btrl.db", status_file;
-  Flags f("sweep status", "sweep status [ID] [flags]");
-  f.String("db", &db, "the results database the scheduler writes");
-  f.String("status-file", &status_file, "the scheduler's live status (default <db>.status.json)");
-  if (auto exit_code = f.ParseCommandLine(args)) return *exit_code;
-  int64_t want = 0;
-  if (!f.positional().empty()) want = std::strtoll(f.positional()[0].c_str(), nullptr, 10);
-  if (status_file.empty()) status_file = db + ".status.json";
-  std::ifstream in(status_file);
-  if (in) {
-    std::ostringstream os;
-    os << in.rdbuf();
-    const std::string js = os.str();
-    // The file is the scheduler's JSON; print it as it is for machines, and as lines for people.
-    if (!isatty(STDOUT_FILENO)) {
-      std::fputs(js.c_str(), stdout);
-      return 0;
-    }
-    std::printf("%s", js.c_str());
-    return 0;
+// The status file for people: one block per sweep, then the learners' and workers' load.
+void PrintServiceStatus(const status::ServiceStatus& st, int64_t want, bool tty) {
+  const double age = static_cast<double>(service::WallNanos()) * 1e-9 - st.unix_time();
+  for (const status::SweepProgress& s : st.sweeps()) {
+    if (want != 0 && s.id() != want) continue;
+    const double frac = s.episodes_total() > 0 ? static_cast<double>(s.episodes_done()) / s.episodes_total() : 0;
+    std::printf("sweep %d %s: runs %d done, %d running, %d pending, %d failed of %d%s\n", s.id(), s.name().c_str(),
+                s.done(), s.running(), s.pending(), s.failed(), s.runs(),
+                s.stopped() ? (" | STOPPED (btrl sweep resume " + std::to_string(s.id()) + ")").c_str() : "");
+    std::printf("  %s%s%.0f%% | episodes %d/%d | %.1f episodes/s | eta %s | running %s\n",
+                tty ? Bar(frac).c_str() : "", tty ? " " : "", 100 * frac, s.episodes_done(), s.episodes_total(),
+                s.episodes_per_s(), s.stopped() ? "-" : Duration(s.eta_s()).c_str(), Duration(s.wall_s()).c_str());
   }
+  for (const status::LearnerLoad& l : st.learners()) {
+    std::printf("learner %s: %d slots, %d runs, %.0f gradient steps/s\n", l.id().c_str(), l.slots(), l.runs(),
+                l.gradient_steps_per_s());
+  }
+  int alive = 0;
+  for (const status::WorkerLoad& w : st.workers()) {
+    alive += w.alive();
+    std::printf("worker %s: %s, busy %3.0f%%, %d episodes\n", w.id().c_str(), w.alive() ? "alive" : "lost",
+                100 * w.busy(), w.episodes());
+  }
+  std::printf("%d of %d workers alive; rejected %u summaries, %u workers; written %s ago by scheduler pid %d%s\n",
+              alive, st.workers_size(), st.rejected_summaries(), st.rejected_workers(), Duration(age).c_str(),
+              st.scheduler_pid(), age > 15 ? " (STALE: is the scheduler running?)" : "");
+}
+
+// From the database when no scheduler writes a status file.
+int PrintDatabaseStatus(const std::string& db, const std::string& status_file, int64_t want) {
   auto reader = storage::ResultReader::Open(db);
   if (!reader.ok()) return FailWith("sweep status", reader.status());
   auto sweeps = (*reader)->Sweeps();
@@ -241,18 +260,69 @@ int Status(const std::vector<std::string>& args) {
   for (const storage::SweepInfo& s : *sweeps) {
     if (want != 0 && s.id != want) continue;
     any = true;
-    std::printf("sweep %lld %s: %d/%d runs finished%s (no scheduler is writing %s)\n", static_cast<long long>(s.id),
-                s.name.c_str(), s.runs_finished, s.runs, s.finished_at.empty() ? "" : ", done", status_file.c_str());
+    std::printf("sweep %lld %s: %d/%d runs finished%s%s (no scheduler is writing %s)\n", static_cast<long long>(s.id),
+                s.name.c_str(), s.runs_finished, s.runs, s.finished_at.empty() ? "" : ", done",
+                s.stopped_at.empty() ? "" : (", stopped since " + s.stopped_at).c_str(), status_file.c_str());
   }
   if (!any) return Fail("sweep status", want ? "no sweep " + std::to_string(want) + " in " + db : "no sweeps in " + db, 2);
   return 0;
+}
+
+int Status(const std::vector<std::string>& args) {
+  std::string db = "btrl.db", status_file, format = "text";
+  bool watch = false;
+  Flags f("sweep status", "sweep status [ID] [flags]");
+  f.String("db", &db, "the results database the scheduler writes");
+  f.String("status-file", &status_file, "the scheduler's live status (default <db>.status.json)");
+  f.String("format", &format, "text (for people; a progress bar on a terminal) | json (the status file)");
+  f.Bool("watch", &watch, "redraw every second until the sweep (or every sweep) ends");
+  if (auto exit_code = f.ParseCommandLine(args)) return *exit_code;
+  if (format != "text" && format != "json") return Fail("sweep status", "--format must be text or json, got '" + format + "'", 2);
+  int64_t want = 0;
+  if (!f.positional().empty()) {
+    char* end = nullptr;
+    want = std::strtoll(f.positional()[0].c_str(), &end, 10);
+    if (*end != '\0' || want <= 0) return Fail("sweep status", "'" + f.positional()[0] + "' is not a sweep id", 2);
+  }
+  if (status_file.empty()) status_file = db + ".status.json";
+  const bool tty = isatty(STDOUT_FILENO);
+  for (;;) {
+    std::ifstream in(status_file);
+    if (!in) return PrintDatabaseStatus(db, status_file, want);
+    std::ostringstream os;
+    os << in.rdbuf();
+    const std::string js = os.str();
+    if (format == "json") {
+      std::fputs(js.c_str(), stdout);
+      return 0;
+    }
+    status::ServiceStatus st;
+    google::protobuf::util::JsonParseOptions po;
+    po.ignore_unknown_fields = true;  // a newer scheduler's extra fields
+    if (auto s = google::protobuf::util::JsonStringToMessage(js, &st, po); !s.ok()) {
+      return Fail("sweep status", status_file + ": not a status file: " + std::string(s.message()), 1);
+    }
+    bool found = want == 0, over = true;
+    for (const status::SweepProgress& s : st.sweeps()) {
+      if (want != 0 && s.id() != want) continue;
+      found = true;
+      over = over && s.done() + s.failed() == s.runs();
+    }
+    if (!found) return PrintDatabaseStatus(db, status_file, want);  // finished before this scheduler
+    if (watch && tty) std::printf("\x1b[H\x1b[J");
+    PrintServiceStatus(st, want, tty);
+    std::fflush(stdout);
+    if (!watch || over) return 0;
+    std::this_thread::sleep_for(std::chrono::seconds(1));
+  }
 }
 
 }  // namespace
 
 int SweepCommand(const std::vector<std::string>& args) {
   static const char* kUsage =
-      "usage: btrl sweep launch CONFIG [--wait] | status [ID] [--db FILE] | stop ID | resume ID\n";
+      "usage: btrl sweep launch CONFIG [--wait] | status [ID] [--db FILE] [--watch] [--format text|json] | stop ID |\n"
+      "       resume ID\n";
   if (args.empty()) {
     std::fputs(kUsage, stderr);
     return 2;

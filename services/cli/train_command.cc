@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/common/logging.h"
+#include "scheduler/records/sweep_records.h"
 #include "services/cli/commands.h"
 #include "services/cli/flags.h"
 #include "core/rl/sac_learner.h"
@@ -195,6 +196,8 @@ int TrainCommand(const std::vector<std::string>& args) {
   f.Double("gamma", &o.gamma, "discount");
   f.Double("tau", &o.tau, "Polyak coefficient");
   f.String("hidden", &hidden, "hidden layer widths of actor and critics");
+  f.Int("max-policy-lag", &o.max_policy_lag,
+        "transitions whose gradient steps may follow the next action (0: synchronous, as SB3)");
   f.Bool("one-hot-index", &o.one_hot_index, "bt-sac: observe the AN index one-hot instead of as a scalar");
   f.String("format", &format, "stdout format: text | jsonl");
   f.String("out", &out_dir, "also write curve.csv and evaluation.csv into this directory");
@@ -251,16 +254,12 @@ int TrainCommand(const std::vector<std::string>& args) {
     if (!opened.ok()) return Fail("train", opened.status().message(), 2);
     store = std::move(*opened);
     if (!resume) {
-      auto probe = train::Trainer::Create(o);
+      auto probe = train::BuildRunSetup(o);  // a bad tree or method is refused before any row is written
       if (!probe.ok()) return Fail("train", probe.status().message(), 2);
       const std::string config_text = config::ToText(train::SweepConfigFor(o, checkpoint_every));
-      auto sweep = store->CreateSweep("btrl train", config_text);
-      if (!sweep.ok()) return Fail("train", sweep.status().message(), 1);
-      storage::RunRecord rec{*sweep, o.task.name, o.method, o.num_contexts,
-                             o.task.num_actions, 0, o.seed, rollout::SeedsJson(o.seed, (*probe)->seeds())};
-      auto run = store->FindOrCreateRun(rec);
-      if (!run.ok()) return Fail("train", run.status().message(), 1);
-      run_id = *run;
+      auto rows = scheduler::RecordSweep(store.get(), "btrl train", config_text, {train::RunSpecFor(o)});
+      if (!rows.ok()) return Fail("train", rows.status().message(), 1);
+      run_id = rows->runs[0];
     }
     runner::RecordedRunOptions ro;
     ro.checkpoint_every = checkpoint_every;

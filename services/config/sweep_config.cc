@@ -125,6 +125,7 @@ SweepConfig WithDefaults(SweepConfig c) {
   if (c.num_actions_size() == 0) c.add_num_actions(3);
   if (!c.has_checkpoint_every()) c.set_checkpoint_every(100);
   if (!c.has_context_order()) c.set_context_order("uniform");
+  if (!c.has_max_policy_lag()) c.set_max_policy_lag(0);
   EvaluationConfig* e = c.mutable_evaluation();
   if (!e->has_eval_every()) e->set_eval_every(20);
   if (!e->has_num_validation()) e->set_num_validation(20);
@@ -181,6 +182,7 @@ Status ValidateSweepConfig(const SweepConfig& raw) {
   if (c.context_order() != "uniform" && c.context_order() != "cycle") {
     return Bad("context_order", "'" + c.context_order() + "' is not an order; allowed: uniform, cycle");
   }
+  BTRL_RETURN_IF_ERROR(IntIn("max_policy_lag", c.max_policy_lag(), 0, 1000));
   const EvaluationConfig& e = c.evaluation();
   if (e.eval_every() < 0 || e.eval_every() > c.episodes()) {
     return Bad("evaluation.eval_every", std::to_string(e.eval_every()) +

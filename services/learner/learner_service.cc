@@ -14,6 +14,7 @@
 #include "core/rl/math_setup.h"
 #include "idl/dds/btrlPubSubTypes.h"
 #include "services/common/process.h"
+#include "services/common/checkpoint_chunks.h"
 #include "services/common/topics.h"
 #include "services/learner/run_server.h"
 #include "services/train/run_options.h"
@@ -475,6 +476,7 @@ void LearnerService::Impl::HandleRequest(Slot& slot, const msg::ActRequest& req)
   r.env_steps(reply->env_steps);
   r.gradient_steps(reply->gradient_steps);
   reply_w_.Write(r);
+  e.server->Settle();  // max_policy_lag > 0: train while the worker simulates the next step
   if (reply->code == ReplyCode::kRejected) {
     Warn("rejected " + req.worker_id().to_string() + "'s request (run " + std::to_string(req.run_id()) + ", episode " +
          std::to_string(req.episode()) + ", step " + std::to_string(req.step()) + "): " + reply->message);
@@ -494,7 +496,8 @@ void LearnerService::Impl::AfterHandled(Slot& slot, int64_t run_id, RunEntry& e)
 
 void LearnerService::Impl::PublishCheckpoint(int64_t run_id, uint64_t epoch, const CheckpointOut& c) {
   const std::string all = c.learner_state + c.replay_rows;
-  const size_t n = std::max<size_t>(1, (all.size() + topics::kChunkBytes - 1) / topics::kChunkBytes);
+  const auto ranges = dds::ChunkRanges(all.size(), topics::kChunkBytes);
+  const size_t n = ranges.size();
   for (size_t k = 0; k < n; ++k) {
     msg::CheckpointChunk m;
     m.protocol(msg::kProtocolVersion);
@@ -507,9 +510,7 @@ void LearnerService::Impl::PublishCheckpoint(int64_t run_id, uint64_t epoch, con
     m.state_bytes(c.learner_state.size());
     m.chunk(static_cast<uint32_t>(k));
     m.num_chunks(static_cast<uint32_t>(n));
-    const size_t from = k * topics::kChunkBytes;
-    const size_t len = std::min(topics::kChunkBytes, all.size() - std::min(all.size(), from));
-    m.data().assign(all.begin() + from, all.begin() + from + len);
+    m.data().assign(all.begin() + ranges[k].first, all.begin() + ranges[k].second);
     if (!chunk_w_.Write(m)) Warn("could not publish checkpoint chunk " + std::to_string(k) + " of run " + std::to_string(run_id));
   }
 }

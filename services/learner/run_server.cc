@@ -58,7 +58,13 @@ ActionReply RunServer::Reject(uint64_t* counter, std::string message) {
   return r;
 }
 
+void RunServer::Settle() {
+  if (!failed_.ok()) return;
+  failed_ = learner_->Settle();
+}
+
 std::optional<ActionReply> RunServer::Handle(const ActionRequest& r) {
+  if (!failed_.ok()) return Reject(nullptr, "the run failed: " + failed_.message());
   for (float v : r.obs) {
     if (!std::isfinite(v)) return Reject(&counters_.malformed, "the observation has a non-finite value");
   }
@@ -99,9 +105,7 @@ std::optional<ActionReply> RunServer::HandleTrain(const ActionRequest& r) {
   }
   EpisodeCache& ep = current_;
   if (ep.episode != r.episode) {
-    ep = EpisodeCache{};
-    ep.episode = r.episode;
-    ep.rng = setup_.plan.ExploreStream(r.episode);
+    ep = EpisodeCache{.episode = r.episode, .rng = setup_.plan.ExploreStream(r.episode)};
   }
   if (r.transition.has_value()) {
     if (!r.end && r.transition->next_obs != r.obs) {
@@ -115,6 +119,10 @@ std::optional<ActionReply> RunServer::HandleTrain(const ActionRequest& r) {
   ActionReply reply;
   if (r.end) {
     if (!ep.ended) {
+      if (Status s = learner_->Settle(); !s.ok()) {  // the episode's owed steps, before it counts
+        failed_ = s;
+        return Reject(nullptr, "the run failed: " + s.message());
+      }
       ep.ended = true;
       ++episodes_done_;
       ep.end_env_steps = env_steps();

@@ -3,7 +3,10 @@
 // completed just before it; the server inserts the transition (taking its gradient steps), then
 // answers with the action. Requests are processed strictly in episode order, so an action is always
 // chosen with the weights after every earlier transition's update — max_policy_lag 0, exactly the
-// single-process loop (services/train/trainer.h) spread over processes.
+// single-process loop (services/train/trainer.h) spread over processes. With max_policy_lag k > 0
+// the server answers first and takes the owed gradient steps in Settle(), which the service calls
+// right after sending the reply, while the worker simulates: the same fixed schedule as the
+// in-process loop (services/train/run_learner.h), so lag k is as reproducible as lag 0.
 //
 // Transport-free: requests and replies are plain structs; services/learner/learner_service.h
 // converts DDS messages to these and back.
@@ -92,6 +95,10 @@ class RunServer {
   // again after a later request was answered.
   std::optional<ActionReply> Handle(const ActionRequest& request);
 
+  // Takes the gradient steps a lag > 0 defers past the reply just sent (a no-op at lag 0). A failed
+  // step fails the run: every later request is rejected with the reason.
+  void Settle();
+
   // Events of the last Handle (each taken once).
   std::optional<CheckpointOut> TakeCheckpoint();
   std::optional<rl::PolicySnapshot> TakeWeights();
@@ -132,6 +139,7 @@ class RunServer {
   std::optional<CheckpointOut> checkpoint_;
   std::optional<rl::PolicySnapshot> weights_;
   RejectCounters counters_;
+  Status failed_ = Status::Ok();  // a gradient step failed: the run cannot continue
 };
 
 }  // namespace btrl::learner

@@ -38,6 +38,7 @@ class LoopbackWorker {
         r.transition = sink->pending;
         sink->pending.reset();
         auto reply = server->Handle(r);
+        server->Settle();  // as the service does right after sending the reply
         if (!reply.has_value()) return UnavailableError("held");
         if (reply->code != ReplyCode::kOk) return FailedPreconditionError(reply->message);
         std::copy(reply->action.begin(), reply->action.end(), action.begin());
@@ -61,6 +62,7 @@ class LoopbackWorker {
       end.end = true;
       end.transition = sink.pending;
       auto reply = server_->Handle(end);
+      server_->Settle();
       if (!reply.has_value() || reply->code != ReplyCode::kOk) return InternalError("end refused");
     }
     return r;
@@ -80,6 +82,7 @@ struct ServedRun {
   std::vector<double> curve;
   std::vector<double> validation;
   int64_t env_steps = 0;
+  int64_t gradient_steps = 0;
 };
 
 ServedRun Serve(const train::TrainOptions& o) {
@@ -109,7 +112,28 @@ ServedRun Serve(const train::TrainOptions& o) {
     out.validation.push_back(r->episode_return);
   }
   out.env_steps = (*server)->env_steps();
+  out.gradient_steps = (*server)->gradient_steps();
   return out;
+}
+
+// Checks the served run against the in-process Trainer with the same options, float for float.
+void ExpectServedEqualsInProcess(const train::TrainOptions& o, const std::string& what) {
+  auto t = train::Trainer::Create(o);
+  ASSERT_TRUE(t.ok());
+  ASSERT_TRUE((*t)->TrainAll(nullptr).ok());
+  auto eval = (*t)->Evaluate((*t)->validation_contexts());
+  ASSERT_TRUE(eval.ok());
+  const ServedRun served = Serve(o);
+  ASSERT_EQ(served.curve.size(), (*t)->curve().size()) << what;
+  for (size_t i = 0; i < served.curve.size(); ++i) {
+    EXPECT_EQ(served.curve[i], (*t)->curve()[i].mean_return) << what << " curve point " << i;
+  }
+  ASSERT_EQ(served.validation.size(), eval->contexts.size());
+  for (size_t i = 0; i < served.validation.size(); ++i) {
+    EXPECT_EQ(served.validation[i], eval->contexts[i].episode_return) << what << " validation " << i;
+  }
+  EXPECT_EQ(served.env_steps, (*t)->env_steps()) << what;
+  EXPECT_EQ(served.gradient_steps, (*t)->learner().gradient_steps()) << what;
 }
 
 TEST(RunServerTest, CentralInferenceGivesExactlyTheInProcessTrainersResults) {
@@ -117,22 +141,28 @@ TEST(RunServerTest, CentralInferenceGivesExactlyTheInProcessTrainersResults) {
   for (const char* method : {"bt-sac", "bt-sac-episode", "sac"}) {
     train::TrainOptions o = train::testing::TinyOptions(method, /*episodes=*/30, /*eval_every=*/10);
     if (std::string(method) == "sac") o.episodes = 10, o.eval_every = 5;
-    auto t = train::Trainer::Create(o);
-    ASSERT_TRUE(t.ok());
-    ASSERT_TRUE((*t)->TrainAll(nullptr).ok());
-    auto eval = (*t)->Evaluate((*t)->validation_contexts());
-    ASSERT_TRUE(eval.ok());
-    const ServedRun served = Serve(o);
-    ASSERT_EQ(served.curve.size(), (*t)->curve().size()) << method;
-    for (size_t i = 0; i < served.curve.size(); ++i) {
-      EXPECT_EQ(served.curve[i], (*t)->curve()[i].mean_return) << method << " curve point " << i;
-    }
-    ASSERT_EQ(served.validation.size(), eval->contexts.size());
-    for (size_t i = 0; i < served.validation.size(); ++i) {
-      EXPECT_EQ(served.validation[i], eval->contexts[i].episode_return) << method << " validation " << i;
-    }
-    EXPECT_EQ(served.env_steps, (*t)->env_steps()) << method;
+    ExpectServedEqualsInProcess(o, method);
   }
+}
+
+TEST(RunServerTest, APolicyLagIsServedExactlyAsTheInProcessTrainerRunsIt) {
+  rl::ConfigureLearnerMath();
+  for (int lag : {1, 3}) {
+    train::TrainOptions o = train::testing::TinyOptions("bt-sac", /*episodes=*/30, /*eval_every=*/10);
+    o.max_policy_lag = lag;
+    ExpectServedEqualsInProcess(o, "max_policy_lag " + std::to_string(lag));
+  }
+}
+
+TEST(RunServerTest, APolicyLagChangesTheActionsButNotTheGradientStepCount) {
+  rl::ConfigureLearnerMath();
+  train::TrainOptions o = train::testing::TinyOptions("bt-sac", /*episodes=*/30, /*eval_every=*/10);
+  const ServedRun sync = Serve(o);
+  o.max_policy_lag = 1;
+  const ServedRun lagged = Serve(o);
+  EXPECT_EQ(lagged.env_steps, sync.env_steps);
+  EXPECT_EQ(lagged.gradient_steps, sync.gradient_steps) << "a run's owed steps are all taken by its end";
+  EXPECT_NE(lagged.validation, sync.validation) << "acting one update behind must change the actions";
 }
 
 TEST(RunServerTest, AReRunEpisodeGetsTheSameActionsAndStoresItsTransitionsOnce) {

@@ -54,7 +54,7 @@ RunLearner::RunLearner(const RunLearnerOptions& o)
     : options_(o),
       learner_(o.sac, o.init_seed),
       table_(o.sac.obs_dim, o.sac.action_dim, o.buffer_size,
-             rl::RateLimiter::Sb3(o.learning_starts, o.gradient_steps)),
+             rl::RateLimiter::Sb3(o.learning_starts, o.gradient_steps, o.max_policy_lag)),
       policy_(learner_.NewPolicy()),
       replay_rng_(o.replay_seed),
       update_rng_(o.update_seed) {}
@@ -74,13 +74,27 @@ Status RunLearner::Insert(int64_t episode, const rollout::Transition& t) {
     return s.WithContext("episode " + std::to_string(episode) + ", transition " +
                          std::to_string(env_steps() + 1));
   }
-  while (table_.CanSample()) {
+  if (Status steps = TakeSteps(options_.max_policy_lag); !steps.ok()) {
+    return steps.WithContext("training stopped in episode " + std::to_string(episode) + " at transition " +
+                             std::to_string(env_steps()));
+  }
+  return Status::Ok();
+}
+
+Status RunLearner::Settle() {
+  if (options_.max_policy_lag == 0) return Status::Ok();
+  if (Status steps = TakeSteps(options_.max_policy_lag - 1); !steps.ok()) {
+    return steps.WithContext("training stopped at transition " + std::to_string(env_steps()));
+  }
+  return Status::Ok();
+}
+
+Status RunLearner::TakeSteps(int64_t owed_transitions) {
+  const int64_t keep = owed_transitions * options_.gradient_steps;
+  while (table_.limiter().SamplesAllowed() > keep) {
     table_.Sample(options_.batch_size, replay_rng_, &batch_);
     auto stats = learner_.Update(batch_, update_rng_);
-    if (!stats.ok()) {
-      return stats.status().WithContext("training stopped in episode " + std::to_string(episode) +
-                                        " at transition " + std::to_string(env_steps()));
-    }
+    if (!stats.ok()) return stats.status();
   }
   return Status::Ok();
 }

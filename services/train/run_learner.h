@@ -5,6 +5,15 @@
 // the weights after every earlier transition's gradient steps. Driven in the same order, it
 // produces the same floats wherever it runs.
 //
+// max_policy_lag k > 0 acts before it trains: Insert leaves the gradient steps of the last k
+// transitions owed, the action is chosen, then Settle() takes the steps down to k - 1 owed
+// transitions. The action at a decision is thus chosen with weights missing exactly the updates of
+// the k transitions before it (fewer in the warm-up), a fixed schedule, so lag k is as
+// deterministic as lag 0; the learner service answers the worker first and settles while the
+// worker simulates, overlapping the two. Insert, Explore/Greedy, Settle: the order both drivers keep.
+// Episode ends settle too, so with k = 1 nothing is owed between episodes; with k > 1 the last
+// k - 1 transitions' steps stay owed (and are never taken at the run's end).
+//
 // Randomness: minibatch sampling and the actor's update noise come from the run's replay and
 // update streams (state of this object, checkpointed); an episode's exploration noise comes from
 // the caller's per-episode stream (RunPlan::ExploreStream).
@@ -35,6 +44,7 @@ struct RunLearnerOptions {
   int64_t buffer_size = 1000000;
   int learning_starts = 100;   // uniform random actions for the first transitions
   int gradient_steps = 1;      // per inserted transition
+  int max_policy_lag = 0;      // transitions whose gradient steps may follow the next action
   uint64_t init_seed = 0;      // network initialisation
   uint64_t replay_seed = 0;    // minibatch sampling
   uint64_t update_seed = 0;    // update noise
@@ -53,6 +63,9 @@ class RunLearner {
   // sized or non-finite transition is InvalidArgument and changes nothing; a failed gradient step
   // is Internal (the run cannot continue).
   Status Insert(int64_t episode, const rollout::Transition& t);
+  // Takes the gradient steps owed beyond max_policy_lag - 1 transitions: after each action and at
+  // the end of each episode (a no-op at lag 0). Internal when a gradient step fails.
+  Status Settle();
 
   // A training action: uniform in [-1, 1] while fewer than learning_starts transitions are in, then
   // a sample of the current policy; both draw from *episode_rng.
@@ -77,6 +90,8 @@ class RunLearner {
 
  private:
   const rl::SacPolicy& CurrentPolicy();
+  // Takes gradient steps until at most `owed_transitions` transitions' steps are owed.
+  Status TakeSteps(int64_t owed_transitions);
 
   RunLearnerOptions options_;
   rl::SacLearner learner_;

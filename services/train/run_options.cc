@@ -27,6 +27,7 @@ StatusOr<TrainOptions> TrainOptionsFor(const config::SweepConfig& c,
   o.tau = s.tau();
   o.gamma = s.gamma();
   o.gradient_steps = s.gradient_steps();
+  o.max_policy_lag = c.max_policy_lag();
   o.hidden.assign(s.hidden().begin(), s.hidden().end());
   o.reward_scale = s.has_reward_scale() ? s.reward_scale() : 0.0;
   BTRL_RETURN_IF_ERROR(o.Validate());
@@ -71,6 +72,7 @@ config::SweepConfig SweepConfigFor(const TrainOptions& o, int checkpoint_every) 
   c.set_checkpoint_every(checkpoint_every);
   if (o.one_hot_index) c.set_one_hot_index(true);
   c.set_context_order(std::string(rollout::ContextOrderName(o.context_order)));
+  if (o.max_policy_lag > 0) c.set_max_policy_lag(o.max_policy_lag);  // lag 0 keeps older fingerprints
   return c;
 }
 

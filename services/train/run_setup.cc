@@ -17,6 +17,9 @@ Status TrainOptions::Validate() const {
   if (buffer_size < 1) return InvalidArgumentError("buffer_size must be >= 1");
   if (learning_starts < 0) return InvalidArgumentError("learning_starts must be >= 0");
   if (gradient_steps < 0) return InvalidArgumentError("gradient_steps must be >= 0");
+  if (max_policy_lag < 0 || max_policy_lag > 1000) {
+    return InvalidArgumentError("max_policy_lag " + std::to_string(max_policy_lag) + " is out of range 0..1000");
+  }
   if (reward_scale < 0 || !std::isfinite(reward_scale)) {
     return InvalidArgumentError("reward_scale must be a positive number (0: the task's default)");
   }

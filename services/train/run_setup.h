@@ -39,6 +39,7 @@ struct TrainOptions {
   double tau = 0.005;
   double gamma = 0.99;
   int gradient_steps = 1;     // per transition
+  int max_policy_lag = 0;     // transitions whose gradient steps may follow the next action
   std::vector<int64_t> hidden = {256, 256};
   double reward_scale = 0;    // 0: the task's default (obstacle2d: 0.01)
 

@@ -17,6 +17,7 @@ StatusOr<RunLearnerOptions> LearnerOptionsFor(const TrainOptions& o, const RunSe
   l.buffer_size = o.buffer_size;
   l.learning_starts = o.learning_starts;
   l.gradient_steps = o.gradient_steps;
+  l.max_policy_lag = o.max_policy_lag;
   l.init_seed = setup.plan.seeds.init;
   l.replay_seed = setup.plan.seeds.replay;
   l.update_seed = setup.plan.seeds.update;
@@ -28,7 +29,8 @@ class Trainer::ExplorePolicy final : public rollout::Policy {
  public:
   ExplorePolicy(RunLearner* l, Rng rng) : l_(l), rng_(rng) {}
   Status Act(std::span<const float> obs, std::span<float> action) override {
-    return l_->Explore(rng_, obs, action);
+    BTRL_RETURN_IF_ERROR(l_->Explore(rng_, obs, action));
+    return l_->Settle();  // max_policy_lag > 0: the owed steps follow the action
   }
 
  private:
@@ -90,6 +92,7 @@ Status Trainer::TrainEpisode(TrainerObserver* observer) {
   LearnerSink sink(learner_.get(), episode);
   auto r = actor_->Run(run_.plan.training[rec.context_index], policy, &sink);
   if (!r.ok()) return r.status().WithContext("training episode " + std::to_string(episode));
+  BTRL_RETURN_IF_ERROR(learner_->Settle());  // after the episode's last transition
   rec.episode_return = r->episode_return;
   rec.outcome = r->outcome;
   rec.steps = r->steps;

@@ -7,7 +7,10 @@
 #      are each SIGKILLed (and restarted by `btrl up`) ends with every run finished and results
 #      identical to a fault-free sweep; episode counts show nothing lost or counted twice;
 #   3. bad input: a malformed config is refused with the field named; no scheduler -> a clear
-#      timeout naming the domain.
+#      timeout naming the domain;
+#   4. max_policy_lag 1: the sweep equals `btrl train --max-policy-lag 1` (2 workers);
+#   5. stop / resume: a stopped sweep stays stopped across a scheduler SIGKILL (nothing runs, the
+#      status says so), resumes on `btrl sweep resume` and ends identical to the fault-free sweep.
 # Each service uses its own DDS domain (shared memory + loopback only).
 # Usage: service_e2e.sh path/to/btrl
 set -uo pipefail
@@ -145,6 +148,60 @@ if [ "$rc" -eq 1 ] && grep -q "no scheduler answered on DDS domain $((BASE_DOMAI
 else
   fail "no scheduler: exit $rc, $(cat "$T/err")"
 fi
+
+# 4. A policy lag of 1, against the in-process loop with the same lag.
+sed 's/^name: "e2e-one"/name: "e2e-lag"\nmax_policy_lag: 1/' "$T/one.pbtxt" >"$T/lag.pbtxt"
+"$BTRL" train --contexts 3 --seed 4 --episodes 60 --validation 4 --eval-every 20 --hidden 32,32 \
+  --batch-size 32 --learning-starts 20 --max-policy-lag 1 --progress-every 0 --db "$T/train-lag.db" \
+  >/dev/null 2>"$T/train-lag.err" || fail "btrl train --max-policy-lag 1: $(tail -3 "$T/train-lag.err")"
+results "$T/train-lag.db" >"$T/train-lag.csv"
+d=$((BASE_DOMAIN + 14))
+start_up "$d" "$T/lag.db" 2
+if timeout 300 "$BTRL" sweep launch "$T/lag.pbtxt" --wait --domain "$d" >/dev/null 2>"$T/lag.err"; then
+  results "$T/lag.db" >"$T/lag.csv"
+  if [ -s "$T/train-lag.csv" ] && cmp -s "$T/train-lag.csv" "$T/lag.csv" && ! cmp -s "$T/train.csv" "$T/lag.csv"; then
+    pass "max_policy_lag 1: the sweep equals btrl train --max-policy-lag 1 (and differs from lag 0)"
+  else
+    fail "max_policy_lag 1 differs from btrl train: $(diff "$T/train-lag.csv" "$T/lag.csv" | head -5)"
+  fi
+else
+  fail "lag-1 sweep: $(tail -3 "$T/lag.err") $(tail -5 "$T/up-$d.log")"
+fi
+stop_up
+
+# 5. Stop, a scheduler SIGKILL while stopped, resume.
+d=$((BASE_DOMAIN + 15))
+start_up "$d" "$T/stop.db" 2
+episodes_in() { "$BTRL" sql --db "$T/stop.db" --format csv "SELECT COUNT(*) FROM episodes" 2>/dev/null | tail -1; }
+if timeout 60 "$BTRL" sweep launch "$T/three.pbtxt" --domain "$d" >/dev/null 2>"$T/stop.err"; then
+  for _ in $(seq 1 100); do [ "$(episodes_in)" -ge 60 ] 2>/dev/null && break; sleep 0.3; done
+  "$BTRL" sweep stop 1 --domain "$d" >/dev/null 2>>"$T/stop.err" || fail "sweep stop: $(tail -2 "$T/stop.err")"
+  kill -KILL "$(pid_of "btrl scheduler")" 2>/dev/null
+  sleep 8  # btrl up restarts the scheduler; a stopped sweep must not move
+  before=$(episodes_in)
+  sleep 4
+  after=$(episodes_in)
+  status=$("$BTRL" sweep status 1 --db "$T/stop.db" 2>&1)
+  if [ "$before" = "$after" ] && grep -q "STOPPED" <<<"$status" && [ "$(grep -c "restarting" "$T/up-$d.log")" -ge 1 ]; then
+    pass "a stopped sweep stays stopped across a scheduler restart ($after episodes, status says STOPPED)"
+  else
+    fail "stopped sweep moved or status wrong: episodes $before -> $after; $status"
+  fi
+  "$BTRL" sweep resume 1 --domain "$d" >/dev/null 2>>"$T/stop.err" || fail "sweep resume: $(tail -2 "$T/stop.err")"
+  for _ in $(seq 1 600); do
+    [ "$("$BTRL" sql --db "$T/stop.db" --format csv "SELECT COUNT(*) FROM runs WHERE status = 'finished'" | tail -1)" = 3 ] && break
+    sleep 0.5
+  done
+  results "$T/stop.db" >"$T/stop.csv"
+  if cmp -s "$T/clean.csv" "$T/stop.csv"; then
+    pass "the resumed sweep ends identical to the fault-free sweep"
+  else
+    fail "resumed sweep differs: $(diff "$T/clean.csv" "$T/stop.csv" | head -5)"
+  fi
+else
+  fail "stop/resume sweep launch: $(tail -3 "$T/stop.err")"
+fi
+stop_up
 
 if [ "$fails" -gt 0 ]; then
   echo "$fails check(s) failed"

@@ -1,0 +1,92 @@
+#!/usr/bin/env bash
+# The sweep service's performance figures, measured side by side in one run on this machine:
+#   1. the learner's gradient steps/s inside the service (one run on one slot, lag 0 and lag 1)
+#      against `btrl bench`'s explicit-gradient figure for the same networks;
+#   2. sweep scaling: a 10-run sweep on `btrl up --slots 2` against the sum of the same runs'
+#      in-process times (`btrl train`, one after another); the goal is service <= 1.1 x sum / 2.
+# Not a test (minutes, and it needs a quiet machine): run it by hand, paste the figures.
+# Usage: deploy/bench/service_bench.sh [BUILD_DIR] [EPISODES]   (default build, 200 episodes)
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+BUILD="${1:-build}"
+EPISODES="${2:-200}"
+B="$BUILD/services/cli/btrl"
+T=$(mktemp -d)
+UP=""
+cleanup() { [ -n "$UP" ] && kill -TERM "$UP" 2>/dev/null && wait "$UP" 2>/dev/null; rm -rf "$T"; }
+trap cleanup EXIT
+export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
+DOMAIN=$((60 + $$ % 10))
+now() { date +%s.%N; }
+echo "machine.load_average  $(cut -d' ' -f1-3 /proc/loadavg) (start)"
+
+# 1. Learner gradient steps/s.
+bench=$("$B" bench --sections sac | sed -n 's/^sac.explicit_gradients *\([0-9.]*\).*/\1/p')
+echo "bench.sac_explicit_steps_per_s  $bench"
+for lag in 0 1; do
+  cat >"$T/one.pbtxt" <<CFG
+name: "bench-learner-lag$lag"
+task: "obstacle2d"
+methods: ["bt-sac"]
+num_contexts: [20]
+num_seeds: 1
+episodes: $EPISODES
+max_policy_lag: $lag
+evaluation { eval_every: 0 }
+CFG
+  "$B" up --domain "$DOMAIN" --db "$T/learner$lag.db" --slots 1 --workers 1 >"$T/up.log" 2>&1 &
+  UP=$!
+  "$B" sweep launch "$T/one.pbtxt" --domain "$DOMAIN" >/dev/null
+  samples=()
+  while :; do
+    sleep 1
+    line=$(python3 - "$T/learner$lag.db.status.json" <<'PY' 2>/dev/null || true
+import json, sys
+s = json.load(open(sys.argv[1]))
+sw = s["sweeps"][0] if s["sweeps"] else None
+steps = max((l["gradient_steps_per_s"] for l in s["learners"]), default=0)
+print(f'{steps:.1f} {1 if sw and sw["done"] + sw["failed"] == sw["runs"] else 0} {sw["episodes_done"] if sw else 0}')
+PY
+)
+    [ -z "$line" ] && continue
+    read -r steps over done_eps <<<"$line"
+    [ "$over" = 1 ] && break
+    # Past the warm-up (100 random transitions) and before the final evaluation.
+    if [ "$done_eps" -gt 20 ] && [ "$done_eps" -lt $((EPISODES - 5)) ]; then samples+=("$steps"); fi
+  done
+  kill -TERM "$UP"; wait "$UP" 2>/dev/null || true; UP=""
+  med=$(printf '%s\n' "${samples[@]}" | sort -g | awk '{a[NR]=$1} END {print (NR ? a[int((NR+1)/2)] : 0)}')
+  echo "service.learner_steps_per_s lag $lag  median $med over ${#samples[@]} samples  ($(awk -v a="$med" -v b="$bench" 'BEGIN {printf "%.0f%%", 100 * a / b}') of btrl bench)"
+done
+
+# 2. Sweep scaling: 10 runs, in process one after another, then on 2 slots.
+cat >"$T/ten.pbtxt" <<CFG
+name: "bench-scaling"
+task: "obstacle2d"
+methods: ["bt-sac"]
+num_contexts: [1, 5, 10, 20, 30]
+num_seeds: 2
+episodes: $EPISODES
+CFG
+sum=0
+for n in 1 5 10 20 30; do
+  for s in 0 1; do
+    t0=$(now)
+    "$B" train --contexts "$n" --seed "$s" --episodes "$EPISODES" --progress-every 0 >/dev/null
+    t=$(awk -v a="$(now)" -v b="$t0" 'BEGIN {print a - b}')
+    echo "inprocess.run n=$n seed=$s  ${t} s"
+    sum=$(awk -v a="$sum" -v b="$t" 'BEGIN {print a + b}')
+  done
+done
+echo "inprocess.sum  $sum s  (half: $(awk -v a="$sum" 'BEGIN {print a / 2}') s)"
+for workers in 2 4; do
+  "$B" up --domain "$DOMAIN" --db "$T/ten$workers.db" --slots 2 --workers "$workers" >"$T/up.log" 2>&1 &
+  UP=$!
+  sleep 1
+  t0=$(now)
+  "$B" sweep launch "$T/ten.pbtxt" --wait --domain "$DOMAIN" >/dev/null 2>&1
+  t=$(awk -v a="$(now)" -v b="$t0" 'BEGIN {print a - b}')
+  kill -TERM "$UP"; wait "$UP" 2>/dev/null || true; UP=""
+  echo "service.sweep slots=2 workers=$workers  $t s  ($(awk -v a="$t" -v b="$sum" 'BEGIN {printf "%.3f", a / (b / 2)}') x half the in-process sum; goal <= 1.1)"
+done
+echo "machine.load_average  $(cut -d' ' -f1-3 /proc/loadavg) (end)"
