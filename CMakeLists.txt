@@ -45,6 +45,7 @@ add_subdirectory(workers/sim)
 add_subdirectory(storage)
 add_subdirectory(services/config)
 add_subdirectory(services/train)      # btrl_run_setup (no LibTorch), btrl_train
+add_subdirectory(services/pki)        # DDS-Security PKI (OpenSSL): btrl pki
 add_subdirectory(services/common)     # the Fast DDS adapter
 add_subdirectory(workers/app)         # btrl worker
 add_subdirectory(services/learner)    # btrl learner
