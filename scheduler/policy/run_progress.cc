@@ -5,7 +5,37 @@
 namespace btrl::scheduler {
 
 RunProgress::RunProgress(const RunShape& shape, int64_t committed, std::vector<CurveResult> curve)
-    : shape_(shape), committed_(committed), train_done_(committed), curve_(std::move(curve)) {}
+    : shape_(shape),
+      committed_(committed),
+      train_done_(committed),
+      curve_(std::move(curve)),
+      committed_curve_(curve_.size()) {}
+
+void RunProgress::RewindToCommitted() {
+  train_done_ = committed_;
+  curve_.resize(committed_curve_);
+  uncommitted_.clear();
+  curve_partial_.clear();
+  validation_.clear();
+  out_.clear();
+  checkpoints_.clear();
+}
+
+size_t RunProgress::ApproxBytes() const {
+  // A red-black tree node: three pointers and a colour before the value, plus the allocator's
+  // header; strings count their heap buffer only past the small-string capacity.
+  constexpr size_t kNode = 48;
+  auto str = [](const std::string& s) { return s.capacity() > 15 ? s.capacity() + 1 : 0; };
+  size_t n = sizeof(*this) + curve_.capacity() * sizeof(CurveResult) + uncommitted_.capacity() * sizeof(TrainResult);
+  for (const TrainResult& r : uncommitted_) n += str(r.outcome) + str(r.worker);
+  for (const auto& [v, m] : curve_partial_) n += kNode + sizeof(v) + sizeof(m) + m.size() * (kNode + sizeof(int) + sizeof(EvalResult));
+  n += validation_.size() * (kNode + sizeof(int) + sizeof(EvalResult));
+  n += out_.size() * (kNode + sizeof(WorkItem));
+  for (const auto& [k, c] : checkpoints_) {
+    n += kNode + sizeof(k) + sizeof(c) + str(c.learner_state) + str(c.replay_rows);
+  }
+  return n;
+}
 
 std::vector<WorkItem> RunProgress::Ready(size_t max) const {
   std::vector<WorkItem> out;
@@ -100,6 +130,7 @@ std::optional<Commit> RunProgress::TakeCommit() {
     if (p.episode <= k && (p.episode > committed_ || (committed_ == 0 && p.episode == 0))) c.curve.push_back(p);
   }
   committed_ = k;
+  committed_curve_ = c.full_curve.size();
   return c;
 }
 

@@ -119,6 +119,17 @@ class RunProgress {
 
   // Training episodes come back but not committed yet (lost if the learner goes away).
   int64_t uncommitted() const { return train_done_ - committed_; }
+  // Items out on a lease now.
+  size_t out() const { return out_.size(); }
+
+  // Forgets everything after the committed checkpoint: uncommitted training results, curve points
+  // and validation results not covered by it, offered checkpoints and the items out. Afterwards the
+  // run is in the state a RunProgress built from its last committed checkpoint starts in (what the
+  // scheduler does when the run's learner goes away and the run moves to another one).
+  void RewindToCommitted();
+
+  // Bytes held by this object and its containers (an estimate from element and node sizes).
+  size_t ApproxBytes() const;
 
  private:
   bool IsCurveVersion(int64_t v) const {
@@ -132,6 +143,7 @@ class RunProgress {
   int64_t committed_ = 0;
   int64_t train_done_ = 0;
   std::vector<CurveResult> curve_;               // complete points, in episode order
+  size_t committed_curve_ = 0;                   // leading points of curve_ in the committed checkpoint
   std::vector<TrainResult> uncommitted_;         // training results after committed_
   std::map<int64_t, std::map<int, EvalResult>> curve_partial_;  // version -> context -> result
   std::map<int, EvalResult> validation_;
