@@ -13,3 +13,8 @@ add_custom_command(
 add_library(btrl_dds dds.cc process.cc ${BTRL_PROFILES_H})
 target_include_directories(btrl_dds PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(btrl_dds PUBLIC btrl_dds_types btrl_common fastrtps fastcdr)
+
+# btrl_dds_security: the Fast DDS DDS-Security properties for an identity of a `btrl pki` directory,
+# after checking its files (dds_security.h).
+add_library(btrl_dds_security dds_security.cc)
+target_link_libraries(btrl_dds_security PUBLIC btrl_pki btrl_common fastrtps)

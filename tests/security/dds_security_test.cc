@@ -1,0 +1,241 @@
+// DDS-Security end to end on Fast DDS 2.9 (domain 230, shared memory + loopback): identities from
+// `btrl pki` authenticate and exchange encrypted samples; a participant without a certificate or
+// with a foreign CA's is shut out; Access-Permissions refuses a worker's writer on the weights and
+// control topics and a reader-role's reader on weights; expired and revoked certificates are
+// refused.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "idl/dds/btrlPubSubTypes.h"
+#include "services/common/dds_security.h"
+#include "services/common/topics.h"
+#include "services/pki/pki_directory.h"
+#include "tests/security/secure_peer.h"
+
+namespace btrl {
+namespace {
+
+namespace fs = std::filesystem;
+namespace topics = btrl::dds::topics;
+using testing::Matched;
+using testing::SecurePeer;
+using testing::WaitFor;
+
+constexpr int kDomain = 230;
+constexpr double kMatchTimeoutS = 15;
+// How long a refused peer is given to (not) match: several SPDP announcements and handshakes.
+constexpr double kShutOutS = 4;
+
+class DdsSecurityTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    ASSERT_TRUE(testing::InitFastDds()) << "cannot load " << BTRL_PROFILES_XML;
+    root_ = new fs::path(fs::temp_directory_path() / ("btrl_dds_security_test_" + std::to_string(getpid())));
+    fs::remove_all(*root_);
+    ASSERT_TRUE(pki::InitPki(Dir(), {}).ok());
+    for (auto [name, role, days] : {std::tuple{"learner1", pki::Role::kLearner, 30},
+                                    {"worker1", pki::Role::kWorker, 30},
+                                    {"reader1", pki::Role::kReader, 30},
+                                    {"scheduler1", pki::Role::kScheduler, 30},
+                                    {"old", pki::Role::kWorker, 0},
+                                    {"gone", pki::Role::kWorker, 30}}) {
+      auto e = pki::IssueIdentity(Dir(), name, {role, days});
+      ASSERT_TRUE(e.ok()) << e.status();
+    }
+    ASSERT_TRUE(pki::RevokeIdentity(Dir(), "gone").ok());
+    ASSERT_TRUE(pki::InitPki(Foreign(), {}).ok());
+    ASSERT_TRUE(pki::IssueIdentity(Foreign(), "spy", {pki::Role::kLearner, 30}).ok());
+    ASSERT_TRUE(pki::IssueIdentity(Foreign(), "injector", {pki::Role::kWorker, 30}).ok());
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*root_);
+    delete root_;
+  }
+
+  static std::string Dir() { return (*root_ / "sweep").string(); }
+  static std::string Foreign() { return (*root_ / "foreign").string(); }
+
+  // A participant with `name`'s identity, after the same checks the service makes.
+  static std::unique_ptr<SecurePeer> Secure(const std::string& name) {
+    const auto files = dds::LocateSecurityFiles(Dir(), name);
+    Status s = dds::VerifySecurityFiles(files);
+    EXPECT_TRUE(s.ok()) << s;
+    return SecurePeer::Create(kDomain, name, dds::SecurityProperties(files));
+  }
+
+  static msg::TransitionBatch Batch(uint64_t seq) {
+    msg::TransitionBatch b;
+    b.protocol(msg::kProtocolVersion);
+    b.worker_id("w");
+    b.sequence_number(seq);
+    msg::Transition t;
+    t.obs(std::vector<float>(10, 0.5f));
+    t.action(std::vector<float>(3, 0.1f));
+    b.transitions().push_back(t);
+    return b;
+  }
+
+  // Next to a secure learner and worker exchanging rt/btrl/transitions, `spy` reads and `injector`
+  // writes that topic (they may be one participant, or two that match each other): the secure pair
+  // matches only each other, the spy gets none of the worker's samples (sequence numbers < 1000)
+  // and the learner takes none of the injector's (>= 1000).
+  static void ExpectShutOut(SecurePeer* spy, SecurePeer* injector) {
+    ASSERT_NE(spy, nullptr);
+    ASSERT_NE(injector, nullptr);
+    auto learner = Secure("learner1");
+    auto worker = Secure("worker1");
+    ASSERT_NE(learner, nullptr);
+    ASSERT_NE(worker, nullptr);
+    auto* got = learner->Reader<msg::TransitionBatchPubSubType>(topics::kTransitions, "stream");
+    auto* w = worker->Writer<msg::TransitionBatchPubSubType>(topics::kTransitions, "stream");
+    auto* stolen = spy->Reader<msg::TransitionBatchPubSubType>(
+        topics::kTransitions, "stream", [](const msg::TransitionBatch& b) { return b.sequence_number() < 1000; });
+    auto* injected = injector->Writer<msg::TransitionBatchPubSubType>(topics::kTransitions, "stream");
+    ASSERT_TRUE(got && w && stolen && injected);
+    ASSERT_TRUE(WaitFor([&] { return Matched(w) >= 1; }, kMatchTimeoutS));
+    std::this_thread::sleep_for(std::chrono::duration<double>(kShutOutS));
+    EXPECT_EQ(Matched(w), 1) << "the secure writer matched the spy's reader";
+    EXPECT_EQ(got->matched.load(), 1) << "the learner's reader matched the injector's writer";
+    for (uint64_t i = 0; i < 10; ++i) {
+      auto b = Batch(i);
+      ASSERT_TRUE(w->write(&b));
+      auto x = Batch(1000 + i);
+      injected->write(&x);
+    }
+    ASSERT_TRUE(WaitFor([&] { return got->received.load() >= 10; }, kMatchTimeoutS));
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    EXPECT_EQ(got->received.load(), 10) << "the learner took samples the injector wrote";
+    EXPECT_EQ(stolen->received.load(), 0) << "the spy read the sweep's transitions";
+    EXPECT_EQ(learner->events().authorized.load(), 1) << "only the worker authenticates with the learner";
+  }
+
+  static fs::path* root_;
+};
+
+fs::path* DdsSecurityTest::root_ = nullptr;
+
+TEST_F(DdsSecurityTest, SameCaParticipantsAuthenticateAndExchangeTransitions) {
+  auto learner = Secure("learner1");
+  auto worker = Secure("worker1");
+  ASSERT_NE(learner, nullptr);
+  ASSERT_NE(worker, nullptr);
+  auto* got = learner->Reader<msg::TransitionBatchPubSubType>(topics::kTransitions, "stream");
+  auto* w = worker->Writer<msg::TransitionBatchPubSubType>(topics::kTransitions, "stream");
+  ASSERT_NE(got, nullptr);
+  ASSERT_NE(w, nullptr);
+  ASSERT_TRUE(WaitFor([&] { return Matched(w) == 1; }, kMatchTimeoutS)) << "the secure pair never matched";
+  for (uint64_t i = 0; i < 20; ++i) {
+    auto b = Batch(i);
+    ASSERT_TRUE(w->write(&b));
+  }
+  EXPECT_TRUE(WaitFor([&] { return got->received.load() == 20; }, kMatchTimeoutS)) << got->received.load();
+  EXPECT_GE(learner->events().authorized.load(), 1);
+  EXPECT_EQ(learner->events().unauthorized.load(), 0);
+}
+
+TEST_F(DdsSecurityTest, ParticipantWithoutCertificateIsShutOut) {
+  auto plain = SecurePeer::Create(kDomain, "no certificate", std::nullopt);
+  ExpectShutOut(plain.get(), plain.get());
+}
+
+TEST_F(DdsSecurityTest, ParticipantWithForeignCaCertificateIsShutOut) {
+  // Valid identities, with the roles to read and write transitions, but from another sweep's CA.
+  const auto spy_files = dds::LocateSecurityFiles(Foreign(), "spy");
+  const auto injector_files = dds::LocateSecurityFiles(Foreign(), "injector");
+  ASSERT_TRUE(dds::VerifySecurityFiles(spy_files).ok());
+  ASSERT_TRUE(dds::VerifySecurityFiles(injector_files).ok());
+  auto spy = SecurePeer::Create(kDomain, "spy", dds::SecurityProperties(spy_files));
+  auto injector = SecurePeer::Create(kDomain, "injector", dds::SecurityProperties(injector_files));
+  ExpectShutOut(spy.get(), injector.get());
+}
+
+TEST_F(DdsSecurityTest, WorkerMayPublishTransitionsButNeverWeightsOrControl) {
+  auto worker = Secure("worker1");
+  ASSERT_NE(worker, nullptr);
+  EXPECT_NE(worker->Writer<msg::TransitionBatchPubSubType>(topics::kTransitions, "stream"), nullptr);
+  EXPECT_NE(worker->Writer<msg::ActRequestPubSubType>(topics::kActRequest, "stream"), nullptr);
+  EXPECT_NE(worker->Writer<msg::EpisodeSummaryPubSubType>(topics::kEpisodeSummary, "control"), nullptr);
+  EXPECT_EQ(worker->Writer<msg::PolicyWeightsPubSubType>(topics::kWeights, "weights"), nullptr);
+  EXPECT_EQ(worker->Writer<msg::EpisodeAssignmentPubSubType>(topics::kAssign, "control"), nullptr);
+  EXPECT_EQ(worker->Writer<msg::RunPlacementPubSubType>(topics::kPlacement, "control"), nullptr);
+  EXPECT_EQ(worker->Writer<msg::SweepRequestPubSubType>(topics::kSweepRequest, "control"), nullptr);
+  EXPECT_EQ(worker->Writer<msg::ActReplyPubSubType>(topics::kActReply, "stream"), nullptr);
+  EXPECT_NE(worker->Reader<msg::EpisodeAssignmentPubSubType>(topics::kAssign, "control"), nullptr);
+}
+
+TEST_F(DdsSecurityTest, ReaderRoleReadsStatusButNotWeightsAndWritesNothing) {
+  auto scheduler = Secure("scheduler1");
+  auto reader = Secure("reader1");
+  ASSERT_NE(scheduler, nullptr);
+  ASSERT_NE(reader, nullptr);
+  EXPECT_EQ(reader->Reader<msg::PolicyWeightsPubSubType>(topics::kWeights, "weights"), nullptr);
+  EXPECT_EQ(reader->Reader<msg::TransitionBatchPubSubType>(topics::kTransitions, "stream"), nullptr);
+  EXPECT_EQ(reader->Writer<msg::WorkerStatusPubSubType>(topics::kWorkerStatus, "status"), nullptr);
+  EXPECT_EQ(reader->Writer<msg::SweepRequestPubSubType>(topics::kSweepRequest, "control"), nullptr);
+  auto* status = reader->Reader<msg::SweepStatusPubSubType>(topics::kSweepStatus, "status");
+  ASSERT_NE(status, nullptr);
+  auto* w = scheduler->Writer<msg::SweepStatusPubSubType>(topics::kSweepStatus, "status");
+  ASSERT_NE(w, nullptr);
+  ASSERT_TRUE(WaitFor([&] { return Matched(w) == 1; }, kMatchTimeoutS));
+  msg::SweepStatus s;
+  s.protocol(msg::kProtocolVersion);
+  s.sweep_id(7);
+  ASSERT_TRUE(w->write(&s));
+  EXPECT_TRUE(WaitFor([&] { return status->received.load() == 1; }, kMatchTimeoutS));
+}
+
+TEST_F(DdsSecurityTest, ExpiredCertificateIsRefused) {
+  const auto files = dds::LocateSecurityFiles(Dir(), "old");
+  Status s = dds::VerifySecurityFiles(files);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("expired"), std::string::npos) << s;
+  // Without our check, Fast DDS's PKI-DH refuses it too: no participant.
+  EXPECT_EQ(SecurePeer::Create(kDomain, "old", dds::SecurityProperties(files)), nullptr);
+}
+
+TEST_F(DdsSecurityTest, RevokedCertificateIsRefusedInTheHandshake) {
+  const auto files = dds::LocateSecurityFiles(Dir(), "gone");
+  Status s = dds::VerifySecurityFiles(files);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("revoked"), std::string::npos) << s;
+  // With the CRL Fast DDS refuses its own revoked identity...
+  EXPECT_EQ(SecurePeer::Create(kDomain, "gone", dds::SecurityProperties(files)), nullptr);
+  // ...and a revoked host that leaves the CRL out is refused by every peer that has it.
+  auto gone = SecurePeer::Create(kDomain, "gone", dds::SecurityProperties(files, /*with_crl=*/false));
+  ASSERT_NE(gone, nullptr);
+  auto learner = Secure("learner1");
+  ASSERT_NE(learner, nullptr);
+  auto* got = learner->Reader<msg::TransitionBatchPubSubType>(topics::kTransitions, "stream");
+  auto* injected = gone->Writer<msg::TransitionBatchPubSubType>(topics::kTransitions, "stream");
+  ASSERT_TRUE(got && injected);
+  EXPECT_TRUE(WaitFor([&] { return learner->events().unauthorized.load() >= 1; }, kMatchTimeoutS))
+      << "the learner never reported an authentication failure";
+  std::this_thread::sleep_for(std::chrono::duration<double>(1.0));
+  EXPECT_EQ(Matched(injected), 0);
+  auto b = Batch(1);
+  injected->write(&b);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  EXPECT_EQ(got->received.load(), 0);
+  EXPECT_EQ(learner->events().authorized.load(), 0);
+}
+
+TEST_F(DdsSecurityTest, MissingFilesAreNamed) {
+  auto files = dds::LocateSecurityFiles(Dir(), "nobody");
+  Status s = dds::CheckSecurityFilesExist(files);
+  ASSERT_EQ(s.code(), StatusCode::kNotFound);
+  EXPECT_NE(s.message().find(Dir() + "/identities/nobody/cert.pem"), std::string::npos) << s;
+  EXPECT_NE(s.message().find("btrl pki issue"), std::string::npos) << s;
+  eprosima::fastdds::dds::DomainParticipantQos qos;
+  const size_t defaults = qos.properties().properties().size();
+  Status e = dds::EnableSecurity((*root_ / "absent").string(), "learner1", &qos);
+  ASSERT_FALSE(e.ok());
+  EXPECT_NE(e.message().find("ca.cert.pem"), std::string::npos) << e;
+  EXPECT_EQ(qos.properties().properties().size(), defaults) << "a refused identity changed the QoS";
+  ASSERT_TRUE(dds::EnableSecurity(Dir(), "learner1", &qos).ok());
+  EXPECT_EQ(qos.properties().properties().size(), defaults + 10);
+}
+
+}  // namespace
+}  // namespace btrl
