@@ -50,6 +50,7 @@ add_subdirectory(services/common)     # the Fast DDS adapter
 add_subdirectory(workers/app)         # btrl worker
 add_subdirectory(services/learner)    # btrl learner
 add_subdirectory(scheduler)           # sweep policy (pure) + btrl scheduler
+add_subdirectory(scheduler/sim)       # btrl-placement-sim: discrete-event simulation of the placement policy
 add_subdirectory(services/runner)
 add_subdirectory(services/report)     # btrl report (no LibTorch)
 add_subdirectory(services/cli)
