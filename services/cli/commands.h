@@ -25,6 +25,9 @@ int BenchDdsCommand(const std::vector<std::string>& args);   // btrl bench-dds
 // btrl export --tree FILE [--theta ...]: a tree stock BehaviorTree.CPP loads (export_command.cc).
 int ExportCommand(const std::vector<std::string>& args);
 
+// btrl pki init|issue|revoke|list|check: the sweep's DDS-Security PKI (pki_command.cc).
+int PkiCommand(const std::vector<std::string>& args);
+
 // Prints "btrl <command>: error: <message>" on stderr and returns `code`.
 int Fail(const std::string& command, const std::string& message, int code);
 

@@ -31,6 +31,7 @@ constexpr const char* kUsage =
     "  sql       one read-only SQL statement on a results database\n"
     "  db        results database maintenance: check, backup, migrate\n"
     "  report    Table 1, Fig. 4a/4b and an index.html of one sweep (read-only)\n"
+    "  pki       DDS-Security: a sweep's CA, identities per role, signed permissions, revocation\n"
     "  scheduler | learner | worker   the service's processes (what `btrl up` starts)\n";
 
 bool IsMlCommand(const std::string& c) { return c == "train" || c == "bench" || c == "learner"; }
@@ -70,6 +71,7 @@ int main(int argc, char** argv) {
   if (command == "db") return btrl::cli::DbCommand(args);
   if (command == "report") return btrl::cli::ReportCommand(args);
   if (command == "bench-dds") return btrl::cli::BenchDdsCommand(args);
+  if (command == "pki") return btrl::cli::PkiCommand(args);
   std::fprintf(stderr, "btrl: unknown command '%s'\n%s", command.c_str(), kUsage);
   return 2;
 }

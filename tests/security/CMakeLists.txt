@@ -18,3 +18,9 @@ if(BTRL_BUILD_TESTS)
   add_test(NAME dds_security_bench COMMAND dds_security_bench --samples 3000)
   set_tests_properties(dds_security_bench PROPERTIES LABELS "heavy" TIMEOUT 120)
 endif()
+
+# `btrl pki` from the command line (no DDS).
+if(BTRL_BUILD_TESTS)
+  add_test(NAME pki_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pki_cli.sh $<TARGET_FILE:btrl>)
+  set_tests_properties(pki_cli PROPERTIES LABELS "unit" TIMEOUT 60)
+endif()

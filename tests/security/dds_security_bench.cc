@@ -7,7 +7,8 @@
 // Prints one line per mode: samples/s, transitions/s and MB/s at the reader, and fails if a
 // mode delivers nothing or loses samples.
 //
-// usage: dds_security_bench [--samples N]   (default 20000 per mode)
+// usage: dds_security_bench [--samples N] [--reps R]   (default 20000 samples per run, 1 run per
+// mode; with R > 1 the modes alternate R times)
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -16,6 +17,7 @@
 #include <cstring>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "idl/dds/btrlPubSubTypes.h"
 #include "services/common/dds_security.h"
@@ -32,6 +34,7 @@ using testing::SecurePeer;
 
 constexpr int kDomain = 231;
 constexpr int kBatch = 64;
+constexpr int64_t kWindow = 256;  // samples in flight before the writer waits for acknowledgements
 
 std::optional<eprosima::fastrtps::rtps::PropertyPolicy> Security(const std::string& dir, const std::string& name) {
   if (dir.empty()) return std::nullopt;
@@ -123,10 +126,14 @@ bool RunMode(const char* label, const std::string& dir, int64_t n, Child c) {
   testing::WaitFor([&] { return testing::Matched(w) == 1; }, 30);
   msg::TransitionBatch b = Batch(0);
   const size_t bytes = msg::TransitionBatchPubSubType().getSerializedSizeProvider(&b)();
+  // A bounded window of unacknowledged samples, as a worker batching transitions would keep:
+  // blasting a keep-all reliable stream instead overflows the reader's transport queues and the
+  // figure becomes one of NACK-driven repair under load, not of encryption.
   int64_t refused = 0;
   for (int64_t i = 0; i < n; ++i) {
     b.sequence_number(static_cast<uint64_t>(i));
     while (!w->write(&b)) ++refused;  // keep-all history full: wait for acknowledgements
+    if ((i + 1) % kWindow == 0) w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(10, 0));
   }
   char line[128] = {0};
   ssize_t got = 0, r;
@@ -161,16 +168,19 @@ bool RunMode(const char* label, const std::string& dir, int64_t n, Child c) {
 
 int main(int argc, char** argv) {
   int64_t n = 20000;
+  int reps = 1;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--samples") == 0 && i + 1 < argc) {
       n = std::atoll(argv[++i]);
+    } else if (std::strcmp(argv[i], "--reps") == 0 && i + 1 < argc) {
+      reps = std::atoi(argv[++i]);
     } else {
-      std::fprintf(stderr, "usage: %s [--samples N]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--samples N] [--reps R]\n", argv[0]);
       return 2;
     }
   }
-  if (n < 1) {
-    std::fprintf(stderr, "--samples must be >= 1\n");
+  if (n < 2 || reps < 1) {
+    std::fprintf(stderr, "--samples must be >= 2 and --reps >= 1\n");
     return 2;
   }
   namespace fs = std::filesystem;
@@ -183,15 +193,28 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "cannot make the bench's PKI: %s\n", s.ToString().c_str());
     return 1;
   }
-  // Both learners are forked before this process makes any DDS entity.
-  const btrl::Child plain_child = btrl::SpawnLearner("", n);
-  const btrl::Child secure_child = btrl::SpawnLearner(dir.string(), n);
-  if (plain_child.pid < 0 || secure_child.pid < 0 || !btrl::testing::InitFastDds()) {
-    std::fprintf(stderr, "cannot start the bench's processes\n");
+  // Plain and secure alternate `reps` times, so a change in the machine's load hits both. All
+  // learners are forked before this process makes any DDS entity.
+  std::vector<btrl::Child> children;
+  for (int r = 0; r < 2 * reps; ++r) children.push_back(btrl::SpawnLearner(r % 2 == 0 ? "" : dir.string(), n));
+  for (const auto& c : children) {
+    if (c.pid < 0) {
+      std::fprintf(stderr, "cannot start the bench's processes\n");
+      return 1;
+    }
+  }
+  if (!btrl::testing::InitFastDds()) {
+    std::fprintf(stderr, "cannot load %s\n", BTRL_PROFILES_XML);
     return 1;
   }
-  const bool plain = btrl::RunMode("plain", "", n, plain_child);
-  const bool secure = btrl::RunMode("secure", dir.string(), n, secure_child);
+  bool plain = true, secure = true;
+  for (int r = 0; r < 2 * reps; ++r) {
+    if (r % 2 == 0) {
+      plain = btrl::RunMode("plain", "", n, children[r]) && plain;
+    } else {
+      secure = btrl::RunMode("secure", dir.string(), n, children[r]) && secure;
+    }
+  }
   fs::remove_all(dir);
   return plain && secure ? 0 : 1;
 }
