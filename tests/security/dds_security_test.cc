@@ -7,6 +7,8 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <functional>
+#include <map>
 
 #include "idl/dds/btrlPubSubTypes.h"
 #include "services/common/dds_security.h"
@@ -184,6 +186,50 @@ TEST_F(DdsSecurityTest, ReaderRoleReadsStatusButNotWeightsAndWritesNothing) {
   s.sweep_id(7);
   ASSERT_TRUE(w->write(&s));
   EXPECT_TRUE(WaitFor([&] { return status->received.load() == 1; }, kMatchTimeoutS));
+}
+
+// Every writer and reader each role's process creates (services/pki/roles.cc, from the service
+// code) is allowed, with the QoS profile the service uses for that topic.
+TEST_F(DdsSecurityTest, EachRoleMayCreateEveryEndpointItsProcessUses) {
+  using Make = std::function<bool(SecurePeer&, bool writer)>;
+  auto make = [](auto type_tag, const char* topic, const char* profile) -> Make {
+    using PubSub = decltype(type_tag);
+    return [topic, profile](SecurePeer& p, bool writer) {
+      return writer ? p.Writer<PubSub>(topic, profile) != nullptr : p.Reader<PubSub>(topic, profile) != nullptr;
+    };
+  };
+  const std::map<std::string, Make> endpoints = {
+      {topics::kWorkerStatus, make(msg::WorkerStatusPubSubType(), topics::kWorkerStatus, "status")},
+      {topics::kAssign, make(msg::EpisodeAssignmentPubSubType(), topics::kAssign, "control")},
+      {topics::kActRequest, make(msg::ActRequestPubSubType(), topics::kActRequest, "stream")},
+      {topics::kActReply, make(msg::ActReplyPubSubType(), topics::kActReply, "stream")},
+      {topics::kTransitions, make(msg::TransitionBatchPubSubType(), topics::kTransitions, "stream")},
+      {topics::kEpisodeSummary, make(msg::EpisodeSummaryPubSubType(), topics::kEpisodeSummary, "control")},
+      {topics::kLearnerStatus, make(msg::LearnerStatusPubSubType(), topics::kLearnerStatus, "status")},
+      {topics::kPlacement, make(msg::RunPlacementPubSubType(), topics::kPlacement, "control")},
+      {topics::kCheckpointUp, make(msg::CheckpointChunkPubSubType(), topics::kCheckpointUp, "bulk")},
+      {topics::kCheckpointDown, make(msg::CheckpointChunkPubSubType(), topics::kCheckpointDown, "bulk")},
+      {topics::kWeights, make(msg::PolicyWeightsPubSubType(), topics::kWeights, "weights")},
+      {topics::kSweepRequest, make(msg::SweepRequestPubSubType(), topics::kSweepRequest, "control")},
+      {topics::kSweepReply, make(msg::SweepReplyPubSubType(), topics::kSweepReply, "control")},
+      {topics::kSweepStatus, make(msg::SweepStatusPubSubType(), topics::kSweepStatus, "status")},
+  };
+  for (auto [name, role] : {std::pair{"scheduler1", pki::Role::kScheduler}, {"learner1", pki::Role::kLearner},
+                            {"worker1", pki::Role::kWorker}, {"reader1", pki::Role::kReader}}) {
+    auto peer = Secure(name);
+    ASSERT_NE(peer, nullptr) << name;
+    const pki::TopicGrants g = pki::GrantsFor(role);
+    for (const auto& t : g.publish) EXPECT_TRUE(endpoints.at(t)(*peer, true)) << name << " writer on " << t;
+    for (const auto& t : g.subscribe) EXPECT_TRUE(endpoints.at(t)(*peer, false)) << name << " reader on " << t;
+    for (const auto& [t, mk] : endpoints) {
+      if (!pki::MayPublish(g, t)) {
+        EXPECT_FALSE(mk(*peer, true)) << name << " got a writer on " << t;
+      }
+      if (!pki::MaySubscribe(g, t)) {
+        EXPECT_FALSE(mk(*peer, false)) << name << " got a reader on " << t;
+      }
+    }
+  }
 }
 
 TEST_F(DdsSecurityTest, ExpiredCertificateIsRefused) {
