@@ -4,11 +4,17 @@
 // control topics and a reader-role's reader on weights; expired and revoked certificates are
 // refused.
 #include <gtest/gtest.h>
+#include <arpa/inet.h>
+#include <linux/if_packet.h>
+#include <net/ethernet.h>
+#include <net/if.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <string_view>
 
 #include "idl/dds/btrlPubSubTypes.h"
 #include "services/common/dds_security.h"
@@ -228,6 +234,85 @@ TEST_F(DdsSecurityTest, EachRoleMayCreateEveryEndpointItsProcessUses) {
       if (!pki::MaySubscribe(g, t)) {
         EXPECT_FALSE(mk(*peer, false)) << name << " got a reader on " << t;
       }
+    }
+  }
+}
+
+// Sniffs the loopback interface (AF_PACKET, needs CAP_NET_RAW) for `marker` while it lives.
+class LoopbackSniffer {
+ public:
+  explicit LoopbackSniffer(std::string marker) : marker_(std::move(marker)) {
+    fd_ = socket(AF_PACKET, SOCK_RAW, htons(ETH_P_ALL));
+    if (fd_ < 0) return;
+    sockaddr_ll addr{};
+    addr.sll_family = AF_PACKET;
+    addr.sll_protocol = htons(ETH_P_ALL);
+    addr.sll_ifindex = static_cast<int>(if_nametoindex("lo"));
+    timeval tv{0, 100000};
+    setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+    if (addr.sll_ifindex == 0 || bind(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+      close(fd_);
+      fd_ = -1;
+      return;
+    }
+    thread_ = std::thread([this] {
+      std::vector<char> buf(1 << 16);
+      while (!stop_.load()) {
+        const ssize_t n = recv(fd_, buf.data(), buf.size(), 0);
+        if (n <= 0) continue;
+        packets_.fetch_add(1);
+        if (std::string_view(buf.data(), static_cast<size_t>(n)).find(marker_) != std::string_view::npos) {
+          seen_.fetch_add(1);
+        }
+      }
+    });
+  }
+  ~LoopbackSniffer() {
+    stop_.store(true);
+    if (thread_.joinable()) thread_.join();
+    if (fd_ >= 0) close(fd_);
+  }
+  bool ok() const { return fd_ >= 0; }
+  int seen() const { return seen_.load(); }
+  int packets() const { return packets_.load(); }
+
+ private:
+  std::string marker_;
+  int fd_ = -1;
+  std::atomic<bool> stop_{false};
+  std::atomic<int> seen_{0}, packets_{0};
+  std::thread thread_;
+};
+
+// Over UDP on loopback, a sample's text is on the wire in the clear without security and nowhere
+// with it (data_protection_kind ENCRYPT: AES-GCM).
+TEST_F(DdsSecurityTest, PayloadsAreEncryptedOnTheWire) {
+  const std::string marker = "BTRL-CLEARTEXT-MARKER-7f3a";
+  for (bool secure : {false, true}) {
+    LoopbackSniffer sniffer(marker);
+    if (!sniffer.ok()) GTEST_SKIP() << "no AF_PACKET socket on lo (needs CAP_NET_RAW)";
+    auto props = [&](const char* name) -> std::optional<eprosima::fastrtps::rtps::PropertyPolicy> {
+      if (!secure) return std::nullopt;
+      return dds::SecurityProperties(dds::LocateSecurityFiles(Dir(), name));
+    };
+    auto learner = SecurePeer::Create(kDomain, "learner1", props("learner1"), /*udp_only=*/true);
+    auto worker = SecurePeer::Create(kDomain, "worker1", props("worker1"), /*udp_only=*/true);
+    ASSERT_TRUE(learner && worker);
+    auto* got = learner->Reader<msg::TransitionBatchPubSubType>(topics::kTransitions, "stream");
+    auto* w = worker->Writer<msg::TransitionBatchPubSubType>(topics::kTransitions, "stream");
+    ASSERT_TRUE(got && w);
+    ASSERT_TRUE(WaitFor([&] { return Matched(w) == 1; }, kMatchTimeoutS)) << "secure " << secure;
+    for (uint64_t i = 0; i < 20; ++i) {
+      auto b = Batch(i);
+      b.worker_id(marker);
+      ASSERT_TRUE(w->write(&b));
+    }
+    ASSERT_TRUE(WaitFor([&] { return got->received.load() == 20; }, kMatchTimeoutS)) << "secure " << secure;
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    if (secure) {
+      EXPECT_EQ(sniffer.seen(), 0) << "the marker crossed loopback in the clear with security on";
+    } else {
+      EXPECT_GE(sniffer.seen(), 20) << "the sniffer missed the plain samples (" << sniffer.packets() << " packets)";
     }
   }
 }

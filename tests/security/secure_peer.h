@@ -20,6 +20,7 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/rtps/attributes/PropertyPolicy.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
@@ -92,12 +93,21 @@ class PeerListener final : public fdds::DomainParticipantListener {
 class SecurePeer {
  public:
   // nullptr if Fast DDS refused the participant (e.g. its own certificate failed validation).
+  // `udp_only`: UDPv4 on 127.0.0.1 only (no shared memory), so that every byte is on `lo`.
   static std::unique_ptr<SecurePeer> Create(int domain, const std::string& name,
-                                            const std::optional<eprosima::fastrtps::rtps::PropertyPolicy>& security) {
+                                            const std::optional<eprosima::fastrtps::rtps::PropertyPolicy>& security,
+                                            bool udp_only = false) {
     auto* f = fdds::DomainParticipantFactory::get_instance();
     fdds::DomainParticipantQos qos;
     if (f->get_participant_qos_from_profile("btrl_local", qos) != ReturnCode::RETCODE_OK) return nullptr;
     qos.name(name);
+    if (udp_only) {
+      auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+      udp->interfaceWhiteList.push_back("127.0.0.1");
+      qos.transport().use_builtin_transports = false;
+      qos.transport().user_transports.clear();
+      qos.transport().user_transports.push_back(udp);
+    }
     if (security) {
       for (const auto& p : security->properties()) qos.properties().properties().push_back(p);
     }
