@@ -14,4 +14,9 @@ add_library(btrl_dds dds.cc process.cc checkpoint_chunks.cc ${BTRL_PROFILES_H})
 target_include_directories(btrl_dds PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(btrl_dds PUBLIC btrl_dds_types btrl_common fastrtps fastcdr)
 
+# btrl_dds_security: the Fast DDS DDS-Security properties for an identity of a `btrl pki` directory,
+# after checking its files (dds_security.h).
+add_library(btrl_dds_security dds_security.cc)
+target_link_libraries(btrl_dds_security PUBLIC btrl_pki btrl_common fastrtps)
+
 btrl_test(NAME dds_test SOURCES dds_test.cc checkpoint_chunks_test.cc LIBS btrl_dds TIMEOUT 120)
