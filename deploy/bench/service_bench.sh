@@ -13,7 +13,7 @@ EPISODES="${2:-200}"
 B="$BUILD/services/cli/btrl"
 T=$(mktemp -d)
 UP=""
-cleanup() { [ -n "$UP" ] && kill -TERM "$UP" 2>/dev/null && wait "$UP" 2>/dev/null; rm -rf "$T"; }
+cleanup() { pkill -TERM -f "btrl up --domain $DOMAIN " 2>/dev/null; [ -n "$UP" ] && wait "$UP" 2>/dev/null; rm -rf "$T"; }
 trap cleanup EXIT
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
 DOMAIN=$((60 + $$ % 10))
@@ -30,7 +30,7 @@ task: "obstacle2d"
 methods: ["bt-sac"]
 num_contexts: [20]
 num_seeds: 1
-episodes: $EPISODES
+episodes: $((EPISODES * 3))
 max_policy_lag: $lag
 evaluation { eval_every: 0 }
 CFG
@@ -52,7 +52,7 @@ PY
     read -r steps over done_eps <<<"$line"
     [ "$over" = 1 ] && break
     # Past the warm-up (100 random transitions) and before the final evaluation.
-    if [ "$done_eps" -gt 20 ] && [ "$done_eps" -lt $((EPISODES - 5)) ]; then samples+=("$steps"); fi
+    if [ "$done_eps" -gt 40 ] && [ "$done_eps" -lt $((EPISODES * 3 - 5)) ]; then samples+=("$steps"); fi
   done
   kill -TERM "$UP"; wait "$UP" 2>/dev/null || true; UP=""
   med=$(printf '%s\n' "${samples[@]}" | sort -g | awk '{a[NR]=$1} END {print (NR ? a[int((NR+1)/2)] : 0)}')
@@ -68,25 +68,35 @@ num_contexts: [1, 5, 10, 20, 30]
 num_seeds: 2
 episodes: $EPISODES
 CFG
+# Wall and CPU (user + system) seconds: under load the wall ratio favours one process, so the CPU
+# the service spends beyond the in-process runs is reported too (its overhead, load-independent).
+TIMEFORMAT='%R %U %S'
 sum=0
+cpu_sum=0
 for n in 1 5 10 20 30; do
   for s in 0 1; do
-    t0=$(now)
-    "$B" train --contexts "$n" --seed "$s" --episodes "$EPISODES" --progress-every 0 >/dev/null
-    t=$(awk -v a="$(now)" -v b="$t0" 'BEGIN {print a - b}')
-    echo "inprocess.run n=$n seed=$s  ${t} s"
+    { time "$B" train --contexts "$n" --seed "$s" --episodes "$EPISODES" --progress-every 0 >/dev/null 2>&1; } 2>"$T/t"
+    read -r t u sy <"$T/t"
+    echo "inprocess.run n=$n seed=$s  wall ${t} s  cpu $(awk -v a="$u" -v b="$sy" 'BEGIN {print a + b}') s"
     sum=$(awk -v a="$sum" -v b="$t" 'BEGIN {print a + b}')
+    cpu_sum=$(awk -v a="$cpu_sum" -v b="$u" -v c="$sy" 'BEGIN {print a + b + c}')
   done
 done
-echo "inprocess.sum  $sum s  (half: $(awk -v a="$sum" 'BEGIN {print a / 2}') s)"
-for workers in 2 4; do
-  "$B" up --domain "$DOMAIN" --db "$T/ten$workers.db" --slots 2 --workers "$workers" >"$T/up.log" 2>&1 &
+echo "inprocess.sum  wall $sum s (half: $(awk -v a="$sum" 'BEGIN {print a / 2}') s)  cpu $cpu_sum s"
+for setup in "1 3" "2 5"; do
+  read -r rps workers <<<"$setup"
+  # `time` around `btrl up` counts every child it reaps: scheduler, learner, workers.
+  ( time "$B" up --domain "$DOMAIN" --db "$T/ten$rps.db" --slots 2 --runs-per-slot "$rps" --workers "$workers" \
+      >"$T/up.log" 2>&1 ) 2>"$T/upcpu" &
   UP=$!
   sleep 1
   t0=$(now)
   "$B" sweep launch "$T/ten.pbtxt" --wait --domain "$DOMAIN" >/dev/null 2>&1
   t=$(awk -v a="$(now)" -v b="$t0" 'BEGIN {print a - b}')
-  kill -TERM "$UP"; wait "$UP" 2>/dev/null || true; UP=""
-  echo "service.sweep slots=2 workers=$workers  $t s  ($(awk -v a="$t" -v b="$sum" 'BEGIN {printf "%.3f", a / (b / 2)}') x half the in-process sum; goal <= 1.1)"
+  pkill -TERM -f "btrl up --domain $DOMAIN " || true
+  wait "$UP" 2>/dev/null || true; UP=""
+  read -r _ u sy <"$T/upcpu"
+  cpu=$(awk -v a="$u" -v b="$sy" 'BEGIN {print a + b}')
+  echo "service.sweep slots=2 runs_per_slot=$rps workers=$workers  wall $t s  ($(awk -v a="$t" -v b="$sum" 'BEGIN {printf "%.3f", a / (b / 2)}') x half the in-process sum; goal <= 1.1)  cpu $cpu s ($(awk -v a="$cpu" -v b="$cpu_sum" 'BEGIN {printf "%+.1f%%", 100 * (a / b - 1)}') vs in process)"
 done
 echo "machine.load_average  $(cut -d' ' -f1-3 /proc/loadavg) (end)"

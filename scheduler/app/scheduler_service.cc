@@ -175,6 +175,9 @@ StatusOr<std::unique_ptr<SchedulerService>> SchedulerService::Create(const Sched
   SchedulerOptions o = options;
   if (o.db.empty()) return InvalidArgumentError("the scheduler needs a results database (--db FILE)");
   if (o.status_file.empty()) o.status_file = o.db + ".status.json";
+  if (o.runs_per_slot < 1 || o.runs_per_slot > 16) {
+    return InvalidArgumentError("runs per slot must be in 1..16, got " + std::to_string(o.runs_per_slot));
+  }
   auto impl = std::make_unique<Impl>(o);
   BTRL_RETURN_IF_ERROR(impl->Init());
   return std::unique_ptr<SchedulerService>(new SchedulerService(std::move(impl)));
@@ -624,7 +627,7 @@ void SchedulerService::Impl::Place(double now) {
   for (const auto& [id, l] : learners_) {
     int hosted = 0;
     for (const auto& [rid, r] : runs_) hosted += r.phase == RunState::kPlaced && r.learner == id;
-    slots.push_back({id, l.slots, hosted});
+    slots.push_back({id, l.slots * options_.runs_per_slot, hosted});
   }
   for (const auto& [run_id, learner] : PlaceRuns(pending, slots)) {
     RunState& r = runs_[run_id];

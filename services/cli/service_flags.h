@@ -1,4 +1,5 @@
-// The DDS flags every service command shares (--domain, --dds-profile, --dds-profiles-file).
+// The DDS flags every service command shares (--domain, --dds-profile, --dds-profiles-file,
+// --dds-security, --dds-identity).
 #pragma once
 
 #include "services/cli/flags.h"
@@ -12,6 +13,9 @@ inline void AddDdsFlags(Flags& f, dds::DdsOptions* o) {
   f.String("dds-profile", &o->participant_profile,
            "DDS participant profile: btrl_local (one host, shared memory + loopback) | btrl_net (UDPv4 between hosts)");
   f.String("dds-profiles-file", &o->profiles_file, "QoS profile XML instead of the built-in deploy/dds/btrl_profiles.xml");
+  f.String("dds-security", &o->security_dir,
+           "DDS-Security: a `btrl pki init` directory (default $BTRL_DDS_SECURITY; unset: off)");
+  f.String("dds-identity", &o->security_identity, "with --dds-security: this process's identity (default $BTRL_DDS_IDENTITY)");
 }
 
 }  // namespace btrl::cli

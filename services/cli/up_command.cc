@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <thread>
@@ -17,7 +18,9 @@
 #include "core/common/logging.h"
 #include "services/cli/commands.h"
 #include "services/cli/service_flags.h"
+#include "services/common/dds_security.h"
 #include "services/common/process.h"
+#include "services/pki/pki_directory.h"
 
 namespace btrl::cli {
 namespace {
@@ -58,23 +61,36 @@ pid_t Spawn(const std::string& self, const Child& c, const std::string& log_dir)
   _exit(127);
 }
 
+// Issues `name` in the PKI at `dir` unless it already holds a valid identity of that name.
+Status EnsureIdentity(const std::string& dir, const std::string& name, pki::Role role) {
+  BTRL_ASSIGN_OR_RETURN(auto entries, pki::ListIdentities(dir));
+  for (const pki::IssuedEntry& e : entries) {
+    if (e.name == name && !e.revoked) return Status::Ok();
+  }
+  pki::IssueOptions o;
+  o.role = role;
+  return pki::IssueIdentity(dir, name, o).status();
+}
+
 }  // namespace
 
 int UpCommand(const std::vector<std::string>& args) {
   std::string db = "btrl.db", log_dir;
-  int slots = 0, workers = 0;
+  int slots = 0, workers = 0, runs_per_slot = 2;
   dds::DdsOptions d;
   Flags f("up");
   f.String("db", &db, "the results database");
   f.Int("slots", &slots, "learner slots (runs trained at once; 0: one per core)");
-  f.Int("workers", &workers, "simulation workers (0: slots + 1)");
+  f.Int("runs-per-slot", &runs_per_slot, "runs placed per slot: one trains while another's worker simulates");
+  f.Int("workers", &workers, "simulation workers (0: slots x runs-per-slot + 1)");
   f.String("log-dir", &log_dir, "per-process logs (default <db>.logs)");
   AddDdsFlags(f, &d);
   if (auto exit_code = f.ParseCommandLine(args)) return *exit_code;
   if (!f.positional().empty()) return Fail("up", "unexpected argument '" + f.positional()[0] + "'", 2);
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (slots <= 0) slots = cores;
-  if (workers <= 0) workers = slots + 1;
+  if (runs_per_slot < 1 || runs_per_slot > 16) return Fail("up", "--runs-per-slot must be in 1..16", 2);
+  if (workers <= 0) workers = slots * runs_per_slot + 1;
   if (slots > 64 || workers > 256) return Fail("up", "at most 64 slots and 256 workers on one host", 2);
   if (log_dir.empty()) log_dir = db + ".logs";
   std::error_code ec;
@@ -83,21 +99,36 @@ int UpCommand(const std::vector<std::string>& args) {
 
   const std::vector<std::string> dds_args = {"--domain", std::to_string(d.domain_id), "--dds-profile",
                                              d.participant_profile};
-  auto with_dds = [&](std::vector<std::string> a) {
+  // With DDS-Security each child runs as its own identity of the sweep's PKI, issued here with
+  // its role's permissions when the directory lacks it.
+  if (d.security_dir.empty() && std::getenv(dds::kSecurityDirEnv) != nullptr) d.security_dir = std::getenv(dds::kSecurityDirEnv);
+  auto with_dds = [&](std::vector<std::string> a, const std::string& identity) {
     a.insert(a.end(), dds_args.begin(), dds_args.end());
     if (!d.profiles_file.empty()) {
       a.push_back("--dds-profiles-file");
       a.push_back(d.profiles_file);
     }
+    if (!d.security_dir.empty()) a.insert(a.end(), {"--dds-security", d.security_dir, "--dds-identity", identity});
     return a;
   };
+  std::vector<std::pair<std::string, pki::Role>> identities = {{"scheduler", pki::Role::kScheduler},
+                                                               {"learner", pki::Role::kLearner},
+                                                               {"operator", pki::Role::kScheduler}};  // `btrl sweep`
+  for (int i = 0; i < workers; ++i) identities.push_back({"worker-" + std::to_string(i), pki::Role::kWorker});
+  if (!d.security_dir.empty()) {
+    for (const auto& [name, role] : identities) {
+      if (Status s = EnsureIdentity(d.security_dir, name, role); !s.ok()) return Fail("up", s.message(), 2);
+    }
+  }
   std::vector<Child> children;
-  children.push_back({"scheduler", with_dds({"scheduler", "--db", db})});
+  children.push_back({"scheduler", with_dds({"scheduler", "--db", db, "--runs-per-slot", std::to_string(runs_per_slot)},
+                                            "scheduler")});
   children.push_back({"learner", with_dds({"learner", "--slots", std::to_string(slots), "--id",
-                                            service::HostName() + "/learner"})});
+                                            service::HostName() + "/learner"},
+                                           "learner")});
   for (int i = 0; i < workers; ++i) {
     const std::string id = service::HostName() + "/worker-" + std::to_string(i);
-    children.push_back({"worker-" + std::to_string(i), with_dds({"worker", "--id", id})});
+    children.push_back({"worker-" + std::to_string(i), with_dds({"worker", "--id", id}, "worker-" + std::to_string(i))});
   }
   static std::atomic<bool> stop{false};
   service::StopOnSignals(&stop);

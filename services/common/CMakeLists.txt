@@ -12,7 +12,7 @@ add_custom_command(
   VERBATIM)
 add_library(btrl_dds dds.cc process.cc checkpoint_chunks.cc ${BTRL_PROFILES_H})
 target_include_directories(btrl_dds PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(btrl_dds PUBLIC btrl_dds_types btrl_common fastrtps fastcdr)
+target_link_libraries(btrl_dds PUBLIC btrl_dds_types btrl_dds_security btrl_common fastrtps fastcdr)
 
 # btrl_dds_security: the Fast DDS DDS-Security properties for an identity of a `btrl pki` directory,
 # after checking its files (dds_security.h).

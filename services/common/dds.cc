@@ -6,6 +6,7 @@
 #include <mutex>
 
 #include "services/common/dds_profiles.h"
+#include "services/common/dds_security.h"
 
 namespace btrl::dds {
 namespace {
@@ -64,10 +65,26 @@ StatusOr<std::unique_ptr<Participant>> Participant::Create(const DdsOptions& opt
                                 "' (deploy/dds/btrl_profiles.xml has btrl_local and btrl_net)");
   }
   qos.name(options.name);
+  auto from_env = [](const std::string& given, const char* var) {
+    const char* v = std::getenv(var);
+    return !given.empty() ? given : v != nullptr ? std::string(v) : std::string();
+  };
+  const std::string security_dir = from_env(options.security_dir, kSecurityDirEnv);
+  const std::string identity = from_env(options.security_identity, kSecurityIdentityEnv);
+  if (!security_dir.empty()) {
+    if (identity.empty()) {
+      return InvalidArgumentError("DDS-Security is on (" + security_dir + ") but no identity is named: set $" +
+                                  kSecurityIdentityEnv + " to an identity of `btrl pki list " + security_dir + "`");
+    }
+    BTRL_RETURN_IF_ERROR(EnableSecurity(security_dir, identity, &qos));
+  }
   p->participant_ = f->create_participant(options.domain_id, qos);
   if (p->participant_ == nullptr) {
     return UnavailableError("Fast DDS could not create a participant on domain " +
-                            std::to_string(options.domain_id) + " with profile " + options.participant_profile);
+                            std::to_string(options.domain_id) + " with profile " + options.participant_profile +
+                            (security_dir.empty() ? std::string()
+                                                  : " and DDS-Security (run `btrl pki check " + security_dir + " " +
+                                                        identity + "`)"));
   }
   p->publisher_ = p->participant_->create_publisher(eprosima::fastdds::dds::PUBLISHER_QOS_DEFAULT);
   p->subscriber_ = p->participant_->create_subscriber(eprosima::fastdds::dds::SUBSCRIBER_QOS_DEFAULT);
@@ -112,8 +129,10 @@ StatusOr<eprosima::fastdds::dds::DataWriter*> Participant::CreateWriter(eprosima
                                                                          const std::string& profile) {
   auto* w = publisher_->create_datawriter_with_profile(topic, profile);
   if (w == nullptr) {
-    return InvalidArgumentError("cannot create a DDS writer on " + topic->get_name() + " with profile '" +
-                                profile + "'");
+    const bool secure = std::getenv(kSecurityDirEnv) != nullptr || !options_.security_dir.empty();
+    return (secure ? FailedPreconditionError : InvalidArgumentError)(
+        "cannot create a DDS writer on " + topic->get_name() + " with profile '" + profile + "'" +
+        (secure ? " (with DDS-Security on, this identity's permissions may not grant the topic)" : ""));
   }
   writers_.push_back(w);
   return w;
@@ -123,8 +142,10 @@ Status Participant::CreateReader(eprosima::fastdds::dds::Topic* topic, const std
                                  eprosima::fastdds::dds::DataReaderListener* listener) {
   auto* r = subscriber_->create_datareader_with_profile(topic, profile, listener);
   if (r == nullptr) {
-    return InvalidArgumentError("cannot create a DDS reader on " + topic->get_name() + " with profile '" +
-                                profile + "'");
+    const bool secure = std::getenv(kSecurityDirEnv) != nullptr || !options_.security_dir.empty();
+    return (secure ? FailedPreconditionError : InvalidArgumentError)(
+        "cannot create a DDS reader on " + topic->get_name() + " with profile '" + profile + "'" +
+        (secure ? " (with DDS-Security on, this identity's permissions may not grant the topic)" : ""));
   }
   readers_.push_back(r);
   return Status::Ok();

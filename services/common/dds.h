@@ -42,6 +42,10 @@ struct DdsOptions {
   std::string participant_profile = "btrl_local";  // btrl_local (one host) | btrl_net
   std::string profiles_file;  // empty: $BTRL_DDS_PROFILES, else the compiled-in profiles
   std::string name = "btrl";  // the participant's name, as other tools show it
+  // DDS-Security (services/common/dds_security.h): a `btrl pki` directory and the identity in it.
+  // Empty: $BTRL_DDS_SECURITY and $BTRL_DDS_IDENTITY; security is off when no directory is set.
+  std::string security_dir;
+  std::string security_identity;
 };
 
 // The domain id from $BTRL_DDS_DOMAIN, or kDefaultDomain.

@@ -22,6 +22,8 @@ namespace btrl::dds {
 
 // The environment variable that names the PKI directory (with security off when unset).
 inline constexpr const char* kSecurityDirEnv = "BTRL_DDS_SECURITY";
+// The environment variable that names this process's identity in that directory.
+inline constexpr const char* kSecurityIdentityEnv = "BTRL_DDS_IDENTITY";
 
 // The files Fast DDS is pointed at for one identity (absolute paths).
 struct SecurityFiles {

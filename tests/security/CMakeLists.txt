@@ -24,3 +24,10 @@ if(BTRL_BUILD_TESTS)
   add_test(NAME pki_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pki_cli.sh $<TARGET_FILE:btrl>)
   set_tests_properties(pki_cli PROPERTIES LABELS "unit" TIMEOUT 60)
 endif()
+
+# A whole sweep with security on (`btrl up --dds-security`), domain 232.
+if(BTRL_BUILD_TESTS)
+  add_test(NAME secure_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/secure_sweep.sh $<TARGET_FILE:btrl>)
+  set_tests_properties(secure_sweep PROPERTIES LABELS "heavy" TIMEOUT 300
+    ENVIRONMENT "OPENBLAS_NUM_THREADS=1;OMP_NUM_THREADS=1")
+endif()
