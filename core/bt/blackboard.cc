@@ -22,31 +22,30 @@ const internal::Slot* Blackboard::Find(std::string_view key) const {
   return it->second;
 }
 
-internal::Slot* Blackboard::FindOrAdd(std::string_view key, PortType type) {
+internal::Slot* Blackboard::FindOrAdd(std::string_view key, const ValueType& type) {
   auto it = std::lower_bound(entries_.begin(), entries_.end(), key, KeyLess);
   if (it != entries_.end() && it->first == key) {
     internal::Slot* slot = it->second;
-    if (TypeOf(slot->value) == type) return slot;
+    if (ValueTypeOfValue(slot->value) == type) return slot;
     if (!slot->dynamic) return nullptr;
-    slot->value = DefaultPortValue(type);
+    slot->value = DefaultValue(type);
     return slot;
   }
-  extra_.push_back(internal::Slot{DefaultPortValue(type), false});
+  extra_.push_back(internal::Slot{DefaultValue(type), false});
   entries_.insert(it, Entry(std::string(key), &extra_.back()));
   return &extra_.back();
 }
 
-Status Blackboard::EntryTypeError(std::string_view key, PortType wanted) const {
+Status Blackboard::EntryTypeError(std::string_view key, const ValueType& wanted) const {
   const internal::Slot* slot = Find(key);
   return InvalidArgumentError("blackboard entry '" + std::string(key) + "' has type " +
-                              PortTypeName(TypeOf(slot->value)) + ", not " +
-                              PortTypeName(wanted));
+                              ValueTypeOfValue(slot->value).name() + ", not " + wanted.name());
 }
 
-Status Blackboard::CheckGet(std::string_view key, PortType wanted) const {
+Status Blackboard::CheckGet(std::string_view key, const ValueType& wanted) const {
   const internal::Slot* slot = Find(key);
   if (slot == nullptr) return NotFoundError("no blackboard entry '" + std::string(key) + "'");
-  if (TypeOf(slot->value) != wanted) return EntryTypeError(key, wanted);
+  if (!(ValueTypeOfValue(slot->value) == wanted)) return EntryTypeError(key, wanted);
   if (!slot->set) {
     return FailedPreconditionError("blackboard entry '" + std::string(key) + "' is not set");
   }
@@ -55,7 +54,7 @@ Status Blackboard::CheckGet(std::string_view key, PortType wanted) const {
 
 Status Blackboard::SetFromString(std::string_view key, std::string_view text) {
   const internal::Slot* existing = Find(key);
-  const PortType type = existing ? TypeOf(existing->value) : PortType::kString;
+  const ValueType type = existing ? ValueTypeOfValue(existing->value) : ValueType{};
   auto value = ParsePortValue(type, text);
   if (!value.ok()) {
     return InvalidArgumentError("blackboard entry '" + std::string(key) + "': " +

@@ -50,33 +50,34 @@ class Blackboard {
   // Fails (changing nothing) when the entry exists with another type.
   template <PortValueType T>
   Status Set(std::string_view key, T value) {
-    internal::Slot* slot = FindOrAdd(key, PortTypeOf<T>::value);
-    if (slot == nullptr) return EntryTypeError(key, PortTypeOf<T>::value);
-    std::get<T>(slot->value) = std::move(value);
+    internal::Slot* slot = FindOrAdd(key, ValueTypeOf<T>());
+    if (slot == nullptr) return EntryTypeError(key, ValueTypeOf<T>());
+    *ValuePointer<T>(slot->value) = std::move(value);
     slot->set = true;
     ++slot->seq;
     return Status::Ok();
   }
 
-  // Converts `text` to the entry's type (see ParsePortValue); a new key gets a std::string entry.
+  // Converts `text` to the entry's type (see ParsePortValue; enum entries take integers); a new
+  // key gets a std::string entry.
   Status SetFromString(std::string_view key, std::string_view text);
 
   // The value, or nullptr when there is no such entry, it is unset, or it has another type.
   template <PortValueType T>
   const T* TryGet(std::string_view key) const {
     const internal::Slot* slot = Find(key);
-    if (slot == nullptr || !slot->set || TypeOf(slot->value) != PortTypeOf<T>::value) {
+    if (slot == nullptr || !slot->set || !(ValueTypeOfValue(slot->value) == ValueTypeOf<T>())) {
       return nullptr;
     }
-    return &std::get<T>(slot->value);
+    return ValuePointer<T>(slot->value);
   }
 
   // NotFound when there is no such entry, InvalidArgument for another type, FailedPrecondition
   // when it is unset.
   template <PortValueType T>
   StatusOr<T> Get(std::string_view key) const {
-    BTRL_RETURN_IF_ERROR(CheckGet(key, PortTypeOf<T>::value));
-    return std::get<T>(Find(key)->value);
+    BTRL_RETURN_IF_ERROR(CheckGet(key, ValueTypeOf<T>()));
+    return *ValuePointer<T>(Find(key)->value);
   }
 
   bool Contains(std::string_view key) const { return Find(key) != nullptr; }
@@ -96,9 +97,9 @@ class Blackboard {
 
   const internal::Slot* Find(std::string_view key) const;
   // The entry if it has `type`, a new entry if the key is unknown, nullptr on a type mismatch.
-  internal::Slot* FindOrAdd(std::string_view key, PortType type);
-  Status EntryTypeError(std::string_view key, PortType wanted) const;
-  Status CheckGet(std::string_view key, PortType wanted) const;
+  internal::Slot* FindOrAdd(std::string_view key, const ValueType& type);
+  Status EntryTypeError(std::string_view key, const ValueType& wanted) const;
+  Status CheckGet(std::string_view key, const ValueType& wanted) const;
 
   std::vector<std::pair<std::string, internal::Slot*>> entries_;  // sorted by key
   std::deque<internal::Slot> extra_;  // entries no port uses (deque: stable addresses)

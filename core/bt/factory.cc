@@ -50,7 +50,12 @@ bool IsValidId(std::string_view id) {
 }
 
 const char* ModelTag(LeafKind kind) {
-  return kind == LeafKind::kCondition ? "Condition" : "Action";
+  switch (kind) {
+    case LeafKind::kCondition: return "Condition";
+    case LeafKind::kControl: return "Control";
+    case LeafKind::kDecorator: return "Decorator";
+    default: return "Action";
+  }
 }
 
 }  // namespace
@@ -100,7 +105,7 @@ std::string Factory::TreeNodesModelXml() const {
       const std::string tag = std::string(PortDirectionName(p.direction())) + "_port";
       tinyxml2::XMLElement* port = doc.NewElement(tag.c_str());
       port->SetAttribute("name", p.name().c_str());
-      port->SetAttribute("type", PortTypeName(p.type()));
+      port->SetAttribute("type", p.type_name().c_str());
       if (p.default_value() != nullptr) {
         port->SetAttribute("default", FormatPortValue(*p.default_value()).c_str());
       }

@@ -1,12 +1,13 @@
-// Factory: the registry of leaf node types (conditions and actions) by ID, which Tree::FromText
-// consults to parse XML. The built-in control nodes and decorators (Sequence, ReactiveSequence,
+// Factory: the registry of user node types (conditions, actions, and control nodes and
+// decorators) by ID, which Tree::FromText consults to parse XML. The built-in control nodes and decorators (Sequence, ReactiveSequence,
 // Parallel, Inverter, Timeout, ...) and AlwaysSuccess / AlwaysFailure are known to every factory.
 //
 //   Factory f;
 //   BTRL_RETURN_IF_ERROR(f.Register<NotColliding, SimWorld>("NotColliding"));
 //   BTRL_RETURN_IF_ERROR(f.Register<AlwaysOk>("AlwaysOk"));
 //
-// T derives from ConditionNode, SyncActionNode or StatefulActionNode (that decides its kind), may
+// T derives from ConditionNode, SyncActionNode, StatefulActionNode, ControlNode or DecoratorNode
+// (parent_node.h; that decides its kind), may
 // declare `static PortList ProvidedPorts()`, and is constructible as T(const NodeInit&), or as
 // T(const NodeInit&, HostT&) when registered with a host type: at instantiation the instance's Host
 // is dynamic_cast to HostT, and a null or mismatching host fails TreeInstance creation with a
@@ -33,12 +34,14 @@
 #include "core/bt/host.h"
 #include "core/bt/leaf_node.h"
 #include "core/bt/node_init.h"
+#include "core/bt/parent_node.h"
 #include "core/bt/port.h"
 #include "core/common/status.h"
 
 namespace btrl::bt {
 
-enum class LeafKind : uint8_t { kCondition, kSyncAction, kStatefulAction };
+// The kind of a registered node type (leaves, and since user controls exist, parents too).
+enum class LeafKind : uint8_t { kCondition, kSyncAction, kStatefulAction, kControl, kDecorator };
 
 struct NodeManifest;
 
@@ -55,12 +58,16 @@ template <class T>
 constexpr LeafKind KindOf() {
   constexpr int bases = int(std::is_base_of_v<ConditionNode, T>) +
                         int(std::is_base_of_v<SyncActionNode, T>) +
-                        int(std::is_base_of_v<StatefulActionNode, T>);
+                        int(std::is_base_of_v<StatefulActionNode, T>) +
+                        int(std::is_base_of_v<ControlNode, T>) +
+                        int(std::is_base_of_v<DecoratorNode, T>);
   static_assert(bases == 1,
-                "a node type derives from exactly one of ConditionNode, SyncActionNode and "
-                "StatefulActionNode");
+                "a node type derives from exactly one of ConditionNode, SyncActionNode, "
+                "StatefulActionNode, ControlNode and DecoratorNode");
   if constexpr (std::is_base_of_v<ConditionNode, T>) return LeafKind::kCondition;
   if constexpr (std::is_base_of_v<SyncActionNode, T>) return LeafKind::kSyncAction;
+  if constexpr (std::is_base_of_v<ControlNode, T>) return LeafKind::kControl;
+  if constexpr (std::is_base_of_v<DecoratorNode, T>) return LeafKind::kDecorator;
   return LeafKind::kStatefulAction;
 }
 
@@ -94,7 +101,7 @@ StatusOr<std::unique_ptr<LeafNode>> BuildLeaf(const NodeInit& init, Host* host,
 
 }  // namespace internal
 
-// What the factory knows about one registered leaf type.
+// What the factory knows about one registered node type.
 struct NodeManifest {
   std::string id;
   LeafKind kind = LeafKind::kSyncAction;

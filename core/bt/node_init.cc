@@ -4,7 +4,7 @@
 
 namespace btrl::bt {
 
-internal::PortAccess NodeInit::Bind(std::string_view port, PortType type, bool write) const {
+internal::PortAccess NodeInit::Bind(std::string_view port, const ValueType& type, bool write) const {
   return exec_->Bind(node_, port, type, write);
 }
 

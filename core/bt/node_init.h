@@ -44,7 +44,7 @@ class NodeInit {
   // A handle for an input (or inout) port declared with type T.
   template <PortValueType T>
   ::btrl::bt::Input<T> Input(std::string_view port) const {
-    const internal::PortAccess a = Bind(port, PortTypeOf<T>::value, /*write=*/false);
+    const internal::PortAccess a = Bind(port, ValueTypeOf<T>(), /*write=*/false);
     if (a.value == nullptr) return {};
     return ::btrl::bt::Input<T>(static_cast<const T*>(a.value), a.set, a.ctx, a.port);
   }
@@ -53,7 +53,7 @@ class NodeInit {
   // map the port to a blackboard entry.
   template <PortValueType T>
   ::btrl::bt::Output<T> Output(std::string_view port) const {
-    const internal::PortAccess a = Bind(port, PortTypeOf<T>::value, /*write=*/true);
+    const internal::PortAccess a = Bind(port, ValueTypeOf<T>(), /*write=*/true);
     if (a.value == nullptr) return {};
     return ::btrl::bt::Output<T>(static_cast<T*>(a.value), a.set, a.seq);
   }
@@ -74,7 +74,7 @@ class NodeInit {
 
   NodeInit(internal::Executor* exec, int node) : exec_(exec), node_(node) {}
 
-  internal::PortAccess Bind(std::string_view port, PortType type, bool write) const;
+  internal::PortAccess Bind(std::string_view port, const ValueType& type, bool write) const;
 
   internal::Executor* exec_;
   int node_;

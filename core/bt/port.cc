@@ -98,6 +98,7 @@ const char* PortTypeName(PortType type) {
     case PortType::kDouble: return "double";
     case PortType::kString: return "std::string";
     case PortType::kDoubleVector: return "std::vector<double>";
+    case PortType::kCustom: return "custom";
   }
   return "?";
 }
@@ -119,9 +120,59 @@ PortValue DefaultPortValue(PortType type) {
     case PortType::kDouble: return PortValue(0.0);
     case PortType::kString: return PortValue(std::string());
     case PortType::kDoubleVector: return PortValue(std::vector<double>());
+    case PortType::kCustom: return PortValue(CustomValue());
   }
   return PortValue(false);
 }
+
+std::string ValueType::name() const {
+  if (type == PortType::kCustom) return custom != nullptr ? custom->name() : "custom";
+  return PortTypeName(type);
+}
+
+ValueType ValueTypeOfValue(const PortValue& v) {
+  if (const auto* c = std::get_if<CustomValue>(&v)) return ValueType{PortType::kCustom, c->type()};
+  return ValueType{TypeOf(v), nullptr};
+}
+
+PortValue DefaultValue(const ValueType& type) {
+  if (type.type == PortType::kCustom && type.custom != nullptr) {
+    return PortValue(CustomValue(type.custom));
+  }
+  return DefaultPortValue(type.type);
+}
+
+StatusOr<PortValue> ParsePortValue(const ValueType& type, std::string_view text,
+                                   const EnumTable* enums) {
+  if (type.type != PortType::kCustom) return ParsePortValue(type.type, text);
+  if (type.custom == nullptr) return InternalError("a custom port type without its CustomType");
+  CustomValue v(type.custom);
+  BTRL_RETURN_IF_ERROR(type.custom->Parse(text, enums, v.get()));
+  return PortValue(std::move(v));
+}
+
+namespace internal {
+
+std::string_view TrimBlanks(std::string_view s) { return Trim(s); }
+
+StatusOr<std::string_view> NextListElement(std::string_view* rest, bool* done) {
+  const size_t semi = rest->find(';');
+  std::string_view part = rest->substr(0, semi);
+  if (semi == std::string_view::npos) {
+    *done = true;
+    *rest = {};
+  } else {
+    rest->remove_prefix(semi + 1);
+  }
+  return part;
+}
+
+Status EnumParseError(std::string_view text, const std::string& type_name) {
+  return InvalidArgumentError("expected an enum name registered with RegisterScriptingEnums, or "
+                              "an integer (" + type_name + "), got " + Quoted(text));
+}
+
+}  // namespace internal
 
 StatusOr<PortValue> ParsePortValue(PortType type, std::string_view text) {
   switch (type) {
@@ -134,8 +185,10 @@ StatusOr<PortValue> ParsePortValue(PortType type, std::string_view text) {
     }
     case PortType::kString: return PortValue(std::string(text));
     case PortType::kDoubleVector: return ParseDoubleVector(text);
+    case PortType::kCustom: break;
   }
-  return InternalError("unknown port type");
+  return InternalError("ParsePortValue(PortType) needs a native type; a custom type needs its "
+                       "ValueType");
 }
 
 std::string FormatPortValue(const PortValue& value) {
@@ -153,6 +206,10 @@ std::string FormatPortValue(const PortValue& value) {
       }
       return out;
     }
+    case PortType::kCustom: {
+      const CustomValue& c = std::get<CustomValue>(value);
+      return c.get() != nullptr ? c.type()->Format(c.get()) : std::string();
+    }
   }
   return {};
 }
@@ -168,7 +225,8 @@ Status ValidatePortList(const PortList& ports) {
       return InvalidArgumentError("port \"" + p.name() + "\" is declared twice");
     }
     if (p.default_value() != nullptr &&
-        (p.direction() != PortDirection::kInput || TypeOf(*p.default_value()) != p.type())) {
+        (p.direction() != PortDirection::kInput ||
+         !(ValueTypeOfValue(*p.default_value()) == p.value_type()))) {
       return InvalidArgumentError("port \"" + p.name() +
                                   "\": only input ports may have a default, of the port's type");
     }

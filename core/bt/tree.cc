@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/bt/internal/builtin_nodes.h"
 #include "core/bt/internal/compiled_tree.h"
 #include "core/bt/internal/executor.h"
 #include "core/bt/internal/tree_compiler.h"
@@ -56,6 +57,12 @@ const ParameterSpace& Tree::parameter_space() const { return compiled_->space; }
 const std::string& Tree::source_name() const { return compiled_->source; }
 const std::string& Tree::main_tree_id() const { return compiled_->main_tree; }
 int Tree::node_count() const { return static_cast<int>(compiled_->nodes.size()); }
+
+Tree::NodeInfo Tree::node(int index) const {
+  const internal::CompiledNode& n = compiled_->nodes.at(static_cast<size_t>(index));
+  return NodeInfo{n.id, n.name, n.path, n.line,
+                  internal::CategoryName(internal::CategoryOf(n.kind))};
+}
 
 StatusOr<std::unique_ptr<TreeInstance>> Tree::Instantiate(const InstanceOptions& opts) const {
   try {

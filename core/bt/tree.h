@@ -72,6 +72,20 @@ class Tree : public std::enable_shared_from_this<Tree> {
   // Nodes after SubTree expansion, SubTree wrappers included.
   int node_count() const;
 
+  // Node `index` (0..node_count()-1) of the expanded tree, in pre-order; its StatusChange uid is
+  // index + 1. The references live as long as the Tree.
+  struct NodeInfo {
+    const std::string& id;    // "Sequence", "MoveRelative", "SubTree"
+    const std::string& name;  // the XML name, else the ID (a SubTree: else its tree's ID)
+    const std::string& path;  // unique path in the expanded tree
+    int line;
+    const char* category;     // "Action", "Condition", "Control", "Decorator" (a SubTree)
+  };
+  NodeInfo node(int index) const;
+
+  // The parsed form, for btrl_bt's own modules (loggers, export).
+  const internal::CompiledTree& compiled() const { return *compiled_; }
+
  private:
   friend class internal::Executor;
 

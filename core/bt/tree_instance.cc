@@ -11,6 +11,9 @@ TreeInstance::~TreeInstance() = default;
 
 NodeStatus TreeInstance::Tick() { return executor_->TickRoot(); }
 void TreeInstance::Halt() { executor_->HaltRoot(); }
+void TreeInstance::SetStatusObserver(StatusObserver* observer) {
+  executor_->SetStatusObserver(observer);
+}
 NodeStatus TreeInstance::status() const { return executor_->status(); }
 const Status& TreeInstance::error() const { return executor_->error(); }
 Blackboard& TreeInstance::blackboard() { return executor_->blackboard(); }

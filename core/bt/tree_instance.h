@@ -30,6 +30,7 @@ namespace btrl::bt {
 class Host;
 class ParameterSource;
 class ActionObserver;
+class StatusObserver;
 class Tree;
 
 namespace internal {
@@ -62,6 +63,10 @@ class TreeInstance {
   // Halts every running node (running stateful actions get OnHalted, observers OnActionEnd with
   // halted == true) and resets the tree to idle, as BT.CPP's haltTree.
   void Halt();
+
+  // Reports every node status transition from now on to `observer` (BT.CPP's loggers attach the
+  // same way); nullptr detaches. One observer at a time; it must outlive its attachment.
+  void SetStatusObserver(StatusObserver* observer);
 
   // The last Tick's result; kIdle before the first tick and after Halt().
   NodeStatus status() const;

@@ -1,7 +1,8 @@
 // A bounded random-mutation fuzz test of the XML loader (and of instantiating and ticking what
 // loads), built with AddressSanitizer and UndefinedBehaviorSanitizer. Mutations of the seed trees:
 // byte flips, tag and attribute deletion and duplication, truncation, random attribute values,
-// renamed tags, deep nesting and SubTree self-references. Every input must either load or fail
+// renamed tags (also to the user control / decorator and custom-port test doubles of
+// extension_fakes.h), deep nesting and SubTree self-references. Every input must either load or fail
 // with a message; nothing may crash or leak.
 //
 // Reproducible: iteration i of seed s always builds the same input. Environment:
@@ -26,6 +27,7 @@
 #include <vector>
 
 #include "core/bt/parameter_source.h"
+#include "core/bt/testing/extension_fakes.h"
 #include "core/bt/testing/fake_nodes.h"
 #include "core/bt/tree.h"
 #include "core/common/random.h"
@@ -187,7 +189,8 @@ class Mutator {
         "nan", "inf", "-inf", "1e999", "-1", "-2", "0", "3", "2147483648", "abc", "1;2;x", ";",
         "1.0;0.05", "true", "MainTree", "Approach", "SubTree", "4", "3", "&amp;", "&#0;",
         "x := 1", "x = x + 1", "x &gt; 2 ? 'a' : 'b'", "@x := x .. 'y'", "!x", "(((", "1 / 0",
-        "SUCCESS", "SKIPPED", "a;b;c", "1;2;3", "goal", "@goal"};
+        "SUCCESS", "SKIPPED", "a;b;c", "1;2;3", "goal", "@goal", "1,2", "1,2;3,4", ",", "1,",
+        ",;,", "FAST", "SLOW", "RED", "m == SLOW", "m := FAST", "9223372036854775808"};
     std::string value = Pick(kValues);
     if (rng_.UniformInt(8) == 0) value = std::string(1 + rng_.UniformInt(5000), 'x');
     if (rng_.UniformInt(8) == 0) value = std::to_string(rng_.Uniform(-1e6, 1e6));
@@ -244,7 +247,7 @@ class Mutator {
         "UnsetBlackboard", "Sleep", "WasEntryUpdated", "AsyncSequence", "AsyncFallback",
         "ParallelAll", "IfThenElse", "WhileDoElse", "TryCatch", "Switch2", "Switch3", "RunOnce",
         "Precondition", "LoopInt", "LoopDouble", "LoopString", "SkipUnlessUpdated",
-        "WaitValueUpdate"};
+        "WaitValueUpdate", "TurnTaker", "Twice", "GoToPose"};
     size_t b, e, ne, c;
     if (!ElementSpan(s, &b, &e, &ne, &c)) return;
     const std::string name = Pick(kNames);
@@ -318,6 +321,7 @@ TEST(XmlFuzzTest, MutatedTreesLoadOrFailWithAMessageAndNeverCrash) {
   ASSERT_GE(seeds.size(), 10u);
 
   testing::Harness h;
+  ASSERT_TRUE(testing::RegisterExtensionFakes(h.factory).ok());
   const Rng base(seed);
   const auto t0 = std::chrono::steady_clock::now();
   uint64_t done = 0, loaded = 0, ticked = 0;

@@ -1,9 +1,15 @@
 // `btrl rollout`: one episode of a task for a given context and theta — the parameter values of
 // all parameterized ANs — printing the AN sequence, the way-points (CSV on request), each
 // transition's reward, the return and the outcome. How users debug a tree and replay a theta.
+// `--log FILE` also records every node status transition: FILE.btlog in BehaviorTree.CPP's
+// FileLogger2 format (Groot2 replays it), FILE.txt as one line per transition.
 #include <cstdio>
+#include <fstream>
+#include <memory>
 
 #include "core/bt/action_observer.h"
+#include "core/bt/btlog_logger.h"
+#include "core/bt/text_logger.h"
 #include "core/tasks/obstacle2d_rules.h"
 #include "services/cli/commands.h"
 #include "services/cli/flags.h"
@@ -66,20 +72,70 @@ class TraceObserver : public bt::ActionObserver {
   std::vector<AnEvent> events_;
 };
 
+bool EndsWith(const std::string& s, const std::string& suffix) {
+  return s.size() > suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// The --log file: a .btlog or a .txt transition log attached to the episode's instance.
+class EpisodeLog {
+ public:
+  Status Open(const std::string& path, const bt::Tree& tree, bt::TreeInstance& instance,
+              int64_t clock_origin_micros) {
+    path_ = path;
+    if (EndsWith(path, ".btlog")) {
+      BTRL_ASSIGN_OR_RETURN(btlog_, bt::BtlogLogger::Open(
+                                        path, tree, {.clock_origin_micros = clock_origin_micros}));
+      instance.SetStatusObserver(btlog_.get());
+      return Status::Ok();
+    }
+    text_file_.open(path, std::ios::binary | std::ios::trunc);
+    if (!text_file_) return NotFoundError("cannot create log file " + path);
+    text_ = std::make_unique<bt::TextLogger>(tree, text_file_, clock_origin_micros);
+    instance.SetStatusObserver(text_.get());
+    return Status::Ok();
+  }
+  // Closes the file; the number of transitions written.
+  StatusOr<int64_t> Close() {
+    if (btlog_ != nullptr) {
+      BTRL_RETURN_IF_ERROR(btlog_->Close());
+      return btlog_->transitions();
+    }
+    text_file_.close();
+    if (!text_file_) return DataLossError("cannot write log file " + path_);
+    return text_->transitions();
+  }
+
+ private:
+  std::string path_;
+  std::unique_ptr<bt::BtlogLogger> btlog_;
+  std::ofstream text_file_;
+  std::unique_ptr<bt::TextLogger> text_;
+};
+
 }  // namespace
 
 int RolloutCommand(const std::vector<std::string>& args) {
   rollout::TaskOptions task_options;
   std::string context_text, theta_text;
   bool csv = false;
+  std::string log_path;
   Flags f("rollout");
   f.String("task", &task_options.name, "task: obstacle2d | obstacle2d-forbidden");
   f.Int("K", &task_options.num_actions, "parameterized MoveRelative actions in the tree (3..6)");
   f.String("tree", &task_options.tree_file, "a BT.CPP v4 XML file instead of the built-in tree");
   f.String("context", &context_text, "the context, comma-separated (obstacle2d: h_o,w_o,x_o)");
   f.String("theta", &theta_text, "all parameterized ANs' values in order, e.g. 1.dx,1.dz,2.dx,...");
+  f.String("tree-id", &task_options.tree_id,
+           "the BehaviorTree to run of a multi-tree --tree document (default: main_tree_to_execute)");
   f.Bool("csv", &csv, "print the way-points as CSV (step,x,z,d,reward,an) instead of the trace");
+  f.String("log", &log_path,
+           "record every node status transition: FILE.btlog (Groot2 replay, BT.CPP FileLogger2 "
+           "format) or FILE.txt (a line per transition)");
   if (auto exit_code = f.ParseCommandLine(args)) return *exit_code;
+  if (!log_path.empty() && !EndsWith(log_path, ".btlog") && !EndsWith(log_path, ".txt")) {
+    return Fail("rollout", "--log " + log_path + ": the file name must end in .btlog (Groot2 "
+                           "replay) or .txt (text)", 2);
+  }
   auto task = sim::MakeTask(task_options);
   if (!task.ok()) return Fail("rollout", task.status().message(), 2);
   const bt::ParameterSpace& space = (*task)->tree().parameter_space();
@@ -129,9 +185,23 @@ int RolloutCommand(const std::vector<std::string>& args) {
   auto instance = (*task)->tree().Instantiate(
       {.host = world, .params = &source, .observer = &observer, .clock = &world->clock()});
   if (!instance.ok()) return Fail("rollout", instance.status().message(), 1);
+  EpisodeLog log;
+  if (!log_path.empty()) {
+    if (Status s = log.Open(log_path, (*task)->tree(), **instance, world->clock().NowMicros());
+        !s.ok()) {
+      return Fail("rollout", "--log: " + s.message(), 2);
+    }
+  }
   auto summary = rollout::RunEpisode(**instance, *world);
   if (!summary.ok()) return Fail("rollout", summary.status().message(), 1);
   observer.Finish();
+  if (!log_path.empty()) {
+    (*instance)->SetStatusObserver(nullptr);
+    auto written = log.Close();
+    if (!written.ok()) return Fail("rollout", "--log: " + written.status().message(), 1);
+    std::fprintf(stderr, "btrl rollout: %lld status transitions written to %s\n",
+                 static_cast<long long>(*written), log_path.c_str());
+  }
 
   if (csv) {
     const rollout::TraceTable trace = world->Trace();

@@ -26,6 +26,7 @@ struct TaskOptions {
   int num_actions = 3;    // K: parameterized motions in the tree
   std::string tree_file;  // empty: the task's built-in tree for K
   std::string tree_text;  // non-empty: the tree's XML itself (tree_file then only names it)
+  std::string tree_id;    // the BehaviorTree to run of a multi-tree document ("": its main tree)
 };
 
 class Task {

@@ -45,15 +45,15 @@ StatusOr<std::unique_ptr<rollout::Task>> MakeObstacle2d(const rollout::TaskOptio
   StatusOr<std::shared_ptr<const bt::Tree>> tree = NotFoundError("");
   if (!options.tree_text.empty()) {
     source = options.tree_file.empty() ? "<tree text>" : options.tree_file;
-    tree = bt::Tree::FromText(options.tree_text, factory, source);
+    tree = bt::Tree::FromText(options.tree_text, factory, source, options.tree_id);
   } else if (!options.tree_file.empty()) {
     source = options.tree_file;
-    tree = bt::Tree::FromFile(options.tree_file, factory);
+    tree = bt::Tree::FromFile(options.tree_file, factory, options.tree_id);
   } else {
     const std::string key = options.name + "_k" + std::to_string(options.num_actions);
     BTRL_ASSIGN_OR_RETURN(std::string xml, BuiltinTree(key));
     source = "deploy/trees/" + key + ".xml";
-    tree = bt::Tree::FromText(xml, factory, source);
+    tree = bt::Tree::FromText(xml, factory, source, options.tree_id);
   }
   if (!tree.ok()) return tree.status();
   return std::unique_ptr<rollout::Task>(new Obstacle2dTask(options.name, *tree, source));

@@ -29,7 +29,8 @@ NodeCategory CategoryOf(NodeKind kind) {
     case NodeKind::kReactiveSequence:
     case NodeKind::kFallback:
     case NodeKind::kReactiveFallback:
-    case NodeKind::kParallel: return NodeCategory::kControl;
+    case NodeKind::kParallel:
+    case NodeKind::kUserControl: return NodeCategory::kControl;
     default: return NodeCategory::kDecorator;
   }
 }

@@ -63,6 +63,9 @@ enum class NodeKind : uint8_t {
   kLoop,
   kSkipUnlessUpdated,
   kWaitValueUpdate,
+  // Registered ControlNode / DecoratorNode types (parent_node.h).
+  kUserControl,
+  kUserDecorator,
   // Not a node type: the executor dispatches a node that has scripted pre/post conditions
   // through this kind (RtNode::dispatch), so nodes without them pay nothing for the feature.
   kConditioned,
@@ -108,6 +111,7 @@ struct CompiledNode {
   std::vector<PortValue> values;   // SetBlackboard: the literal converted to the entry's type;
                                    // Loop: the literal queue's items
   PortType value_type = PortType::kString;  // Loop: the item type (LoopInt: int, ...)
+  std::string subtree_id;  // kSubTree: the BehaviorTree ID it expands
 };
 
 // The scripted pre/post conditions of one node (indices into CompiledTree::scripts, -1: none),
@@ -123,6 +127,7 @@ struct NodeConditions {
 struct SlotDef {
   std::string key;
   PortType type = PortType::kString;
+  const CustomType* custom = nullptr;  // type == kCustom: which C++ type
   bool typed = false;                // false until a port (or the caller) fixes the type
   std::optional<PortValue> initial;  // a SubTree literal remapping: set at instantiation
   bool declared = false;             // a port or a script's := names it: `=` may assign it
@@ -142,6 +147,7 @@ struct CompiledTree {
   ParameterSpace space;
   std::vector<Script> scripts;
   std::vector<NodeConditions> conditions;
+  EnumTable enums;  // the factory's scripting enums (enum ports, Switch cases by name)
 
   // "source:line: " for messages while compiling (the document being expanded).
   std::string Where(int line) const {

@@ -25,7 +25,7 @@ bool AllIdleChildren(const std::vector<RtNode>& nodes, const RtNode& n) {
 // tick, RUNNING returns RUNNING (the next tick resumes there), `stop_on` resets all children and is
 // returned. When every child has passed, resets them and returns the opposite of `stop_on`.
 NodeStatus Executor::TickSequential(RtNode& n, NodeStatus stop_on) {
-  n.status = NodeStatus::kRunning;
+  SetStatus(n, NodeStatus::kRunning);
   while (n.idx < n.num_children) {
     const NodeStatus s = Tick(n.children[n.idx]);
     if (fatal_) [[unlikely]] return NodeStatus::kFailure;
@@ -48,7 +48,7 @@ NodeStatus Executor::TickSequential(RtNode& n, NodeStatus stop_on) {
 // next child at the next tick (BT.CPP's asynch_ mode), so a long list of instantaneous children
 // does not run in one tick.
 NodeStatus Executor::TickAsync(RtNode& n, NodeStatus stop_on) {
-  n.status = NodeStatus::kRunning;
+  SetStatus(n, NodeStatus::kRunning);
   while (n.idx < n.num_children) {
     const int32_t child = n.children[n.idx];
     const NodeStatus prev = nodes_[child].status;
@@ -78,7 +78,7 @@ NodeStatus Executor::TickAsync(RtNode& n, NodeStatus stop_on) {
 // was idle succeeds within the tick, it returns RUNNING and continues with the next child on the
 // next tick.
 NodeStatus Executor::TickSequenceWithMemory(RtNode& n) {
-  n.status = NodeStatus::kRunning;
+  SetStatus(n, NodeStatus::kRunning);
   while (n.idx < n.num_children) {
     const int32_t child = n.children[n.idx];
     const NodeStatus prev = nodes_[child].status;
@@ -110,7 +110,7 @@ void Executor::HaltReactiveSiblings(const RtNode& n, int32_t running) {
 // `stop_on` resets all children (halting the running one) and is returned; when every child has
 // passed, resets them and returns the opposite of `stop_on`.
 NodeStatus Executor::TickReactive(RtNode& n, NodeStatus stop_on) {
-  n.status = NodeStatus::kRunning;
+  SetStatus(n, NodeStatus::kRunning);
   for (int32_t k = 0; k < n.num_children; ++k) {
     const NodeStatus s = Tick(n.children[k]);
     if (fatal_) [[unlikely]] return NodeStatus::kFailure;
@@ -142,7 +142,7 @@ NodeStatus Executor::TickParallel(RtNode& n, int32_t i) {
   }
   const int needed_successes = ParallelThreshold(success_count, n.num_children);
   const int needed_failures = ParallelThreshold(failure_count, n.num_children);
-  n.status = NodeStatus::kRunning;
+  SetStatus(n, NodeStatus::kRunning);
   int32_t skipped = 0;
   for (int32_t k = 0; k < n.num_children; ++k) {
     const int32_t child = n.children[k];
@@ -180,7 +180,7 @@ NodeStatus Executor::TickParallelAll(RtNode& n, int32_t i) {
     return NodeStatus::kFailure;
   }
   const int threshold = ParallelThreshold(max_failures, n.num_children);
-  n.status = NodeStatus::kRunning;
+  SetStatus(n, NodeStatus::kRunning);
   int32_t skipped = 0;
   int32_t completed = 0;
   for (int32_t k = 0; k < n.num_children; ++k) {
@@ -207,7 +207,7 @@ NodeStatus Executor::TickParallelAll(RtNode& n, int32_t i) {
 // FAILURE the third (or fails when there is none). The branch's result is returned; the condition
 // is not re-evaluated while the branch runs.
 NodeStatus Executor::TickIfThenElse(RtNode& n) {
-  n.status = NodeStatus::kRunning;
+  SetStatus(n, NodeStatus::kRunning);
   if (n.idx == 0) {
     const NodeStatus c = Tick(n.children[0]);
     if (fatal_) [[unlikely]] return NodeStatus::kFailure;
@@ -235,7 +235,7 @@ NodeStatus Executor::TickIfThenElse(RtNode& n) {
 // WhileDoElse: the reactive IfThenElse. The condition is ticked on every tick; when its result
 // changes, the branch that was running is halted.
 NodeStatus Executor::TickWhileDoElse(RtNode& n) {
-  n.status = NodeStatus::kRunning;
+  SetStatus(n, NodeStatus::kRunning);
   const NodeStatus c = Tick(n.children[0]);
   if (fatal_) [[unlikely]] return NodeStatus::kFailure;
   if (c == NodeStatus::kRunning || c == NodeStatus::kSkipped) return c;
@@ -259,7 +259,7 @@ NodeStatus Executor::TickWhileDoElse(RtNode& n) {
 // running); when one of them fails, the try block is halted and the last child (the catch block)
 // runs to completion, after which TryCatch fails. aux == 1 while in the catch block.
 NodeStatus Executor::TickTryCatch(RtNode& n) {
-  n.status = NodeStatus::kRunning;
+  SetStatus(n, NodeStatus::kRunning);
   const int32_t tries = n.num_children - 1;
   if (n.aux == 0) {
     while (n.idx < tries) {
@@ -299,11 +299,21 @@ void Executor::HaltTryCatch(RtNode& n, int32_t i) {
 
 namespace {
 
-bool SameValue(const ScriptValue& a, const std::string& b) {
+// A value as a number: a registered enum name stands for its value (BT.CPP's Switch compares
+// "RED" with an entry holding RED's value).
+StatusOr<PortValue> AsNumber(const ScriptValue& v, const EnumTable& enums) {
+  if (v.type == ScriptValue::Type::kString) {
+    if (auto it = enums.find(v.text); it != enums.end()) return PortValue(double(it->second));
+  }
+  return ScriptToPort(v, PortType::kDouble);
+}
+
+// BT.CPP's CheckStringEquality: the same text, or the same number (enum names included).
+bool SameValue(const ScriptValue& a, const std::string& b, const EnumTable& enums) {
   if (a.type == ScriptValue::Type::kString && a.text == b) return true;
   const ScriptValue bs = ScriptValue::String(b);
-  auto an = ScriptToPort(a, PortType::kDouble);
-  auto bn = ScriptToPort(bs, PortType::kDouble);
+  auto an = AsNumber(a, enums);
+  auto bn = AsNumber(bs, enums);
   if (an.ok() && bn.ok()) return std::get<double>(*an) == std::get<double>(*bn);
   auto as = ScriptToPort(a, PortType::kString);
   return as.ok() && std::get<std::string>(*as) == b;
@@ -312,7 +322,7 @@ bool SameValue(const ScriptValue& a, const std::string& b) {
 }  // namespace
 
 // SwitchN: ticks the child of the first case_k equal to `variable` (compared as text, or as
-// numbers when both are numbers), else the last child (default). Reactive: the variable is read
+// numbers when both are numbers or registered enum names), else the last child (default). Reactive: the variable is read
 // every tick, and a running child of another case is halted. An unset variable selects default.
 NodeStatus Executor::TickSwitch(RtNode& n, int32_t i) {
   const CompiledNode& d = ct_.nodes[i];
@@ -336,14 +346,14 @@ NodeStatus Executor::TickSwitch(RtNode& n, int32_t i) {
         if (!t.ok()) continue;
         text = std::get<std::string>(*t);
       }
-      if (SameValue(var, text)) {
+      if (SameValue(var, text, ct_.enums)) {
         match = static_cast<int32_t>(k) - 1;
         break;
       }
     }
   }
   if (n.idx > 0 && n.idx - 1 != match) HaltChild(n.children[n.idx - 1]);
-  n.status = NodeStatus::kRunning;
+  SetStatus(n, NodeStatus::kRunning);
   const NodeStatus s = Tick(n.children[match]);
   if (fatal_) [[unlikely]] return NodeStatus::kFailure;
   if (s == NodeStatus::kRunning) {

@@ -13,7 +13,7 @@ constexpr int64_t kMicrosPerMilli = 1000;
 // KeepRunningUntilFailure (RUNNING, FAILURE): RUNNING passes through; a finished child is reset
 // and its SUCCESS / FAILURE becomes `on_success` / `on_failure`.
 NodeStatus Executor::TickMapped(RtNode& n, NodeStatus on_success, NodeStatus on_failure) {
-  n.status = NodeStatus::kRunning;
+  SetStatus(n, NodeStatus::kRunning);
   const int32_t child = n.children[0];
   const NodeStatus s = Tick(child);
   if (s == NodeStatus::kRunning || s == NodeStatus::kSkipped) return s;
@@ -35,7 +35,7 @@ NodeStatus Executor::TickLoop(RtNode& n, int32_t i, NodeStatus finish) {
     n.idx = 0;
     return NodeStatus::kFailure;
   }
-  n.status = NodeStatus::kRunning;
+  SetStatus(n, NodeStatus::kRunning);
   bool again = n.idx < runs || runs == -1;
   while (again) {
     const NodeStatus prev = nodes_[child].status;
@@ -71,7 +71,7 @@ int64_t Executor::StartTimer(RtNode& n, int32_t i, int* msec) {
     n.idx = 1;
     n.t0 = now;
   }
-  n.status = NodeStatus::kRunning;
+  SetStatus(n, NodeStatus::kRunning);
   return now - n.t0;
 }
 
@@ -112,7 +112,7 @@ NodeStatus Executor::TickDelay(RtNode& n, int32_t i) {
 
 // The wrapper of an inlined SubTree: passes its child's result through, resetting it when done.
 NodeStatus Executor::TickSubTree(RtNode& n) {
-  n.status = NodeStatus::kRunning;
+  SetStatus(n, NodeStatus::kRunning);
   const int32_t child = n.children[0];
   const NodeStatus s = Tick(child);
   if (IsCompleted(s)) HaltChild(child);

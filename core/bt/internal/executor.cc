@@ -19,7 +19,9 @@ void ReportUnsetRead(NodeContext* ctx, int port) {
 
 namespace {
 
+// Where a handle of the value's type points: the alternative, or the object a CustomValue holds.
 void* ValueAddress(PortValue& v) {
+  if (auto* c = std::get_if<CustomValue>(&v)) return c->get();
   return std::visit([](auto& x) -> void* { return &x; }, v);
 }
 
@@ -48,7 +50,7 @@ Status Executor::Build() {
     if (def.initial) {
       slots_.push_back(Slot{*def.initial, true});
     } else {
-      slots_.push_back(Slot{DefaultPortValue(def.type), false});
+      slots_.push_back(Slot{DefaultValue(ValueType{def.type, def.custom}), false});
     }
     slots_.back().dynamic = !def.port_typed;
   }
@@ -77,6 +79,11 @@ Status Executor::Build() {
         return Status(leaf.status().code(), ct_.Where(d) + leaf.status().message());
       }
       r.leaf = leaf->get();
+      if (d.kind == NodeKind::kUserControl || d.kind == NodeKind::kUserDecorator) {
+        auto* parent = static_cast<ParentNode*>(r.leaf);
+        parent->exec_ = this;
+        parent->node_ = static_cast<int32_t>(i);
+      }
       leaves_.push_back(std::move(leaf).value());
     } else if (!d.ports->empty()) {
       r.arg0 = init.Input<int>((*d.ports)[0].name());
@@ -91,7 +98,7 @@ Status Executor::Build() {
   return Status::Ok();
 }
 
-PortAccess Executor::Bind(int node, std::string_view port, PortType type, bool write) {
+PortAccess Executor::Bind(int node, std::string_view port, const ValueType& type, bool write) {
   const CompiledNode& d = ct_.nodes[node];
   const PortList& ports = *d.ports;
   auto fail = [&](const std::string& why) {
@@ -105,9 +112,8 @@ PortAccess Executor::Bind(int node, std::string_view port, PortType type, bool w
   while (k < ports.size() && ports[k].name() != port) ++k;
   if (k == ports.size()) return fail("which it does not declare in ProvidedPorts()");
   const PortInfo& p = ports[k];
-  if (p.type() != type) {
-    return fail(std::string("as ") + PortTypeName(type) + ", but declares it " +
-                PortTypeName(p.type()));
+  if (!(p.value_type() == type)) {
+    return fail("as " + type.name() + ", but declares it " + p.type_name());
   }
   if (write ? !p.writes() : !p.reads()) {
     return fail(std::string(write ? "to write" : "to read") + ", but it is an " +
@@ -138,6 +144,11 @@ std::string Executor::Describe(int32_t i) const {
   std::string s = ct_.Where(d) + "node " + d.id;
   if (d.name != d.id) s += " '" + d.name + "'";
   return s + " (" + d.path + ")";
+}
+
+void Executor::ReportStatus(const RtNode& n, NodeStatus s) {
+  const int uid = static_cast<int>(&n - nodes_.data()) + 1;
+  status_observer_->OnStatusChange(StatusChange{clock_->NowMicros(), uid, n.status, s});
 }
 
 void Executor::RecordError(Status s) {
@@ -172,7 +183,7 @@ NodeStatus Executor::TickRoot() {
     return status_ = NodeStatus::kFailure;
   }
   status_ = s;
-  if (IsCompleted(s)) nodes_[0].status = NodeStatus::kIdle;  // the next Tick starts over
+  if (IsCompleted(s)) SetStatus(nodes_[0], NodeStatus::kIdle);  // the next Tick starts over
   return s;
 }
 
@@ -191,7 +202,7 @@ void Executor::SafeHalt() {
   }
   // After a throw some nodes may be left running; nothing may think so any more.
   if (fatal_) {
-    for (RtNode& n : nodes_) n.status = NodeStatus::kIdle;
+    for (RtNode& n : nodes_) SetStatus(n, NodeStatus::kIdle);
   }
 }
 
@@ -205,7 +216,7 @@ void Executor::SafeHalt() {
   switch (kind) {
     case NodeKind::kCondition:
       s = TickCondition(n, i);
-      n.status = s;
+      SetStatus(n, s);
       return s;
     case NodeKind::kSyncAction: s = TickSyncAction(n, i); goto leaf;
     case NodeKind::kStatefulAction: s = TickStatefulAction(n, i); goto leaf;
@@ -251,13 +262,15 @@ void Executor::SafeHalt() {
     case NodeKind::kLoop: s = TickQueueLoop(n, i); break;
     case NodeKind::kSkipUnlessUpdated: s = TickEntryUpdated(n, i, NodeStatus::kSkipped); break;
     case NodeKind::kWaitValueUpdate: s = TickEntryUpdated(n, i, NodeStatus::kRunning); break;
+    case NodeKind::kUserControl:
+    case NodeKind::kUserDecorator: s = TickUserParent(n, i); break;
     default: s = NodeStatus::kFailure; break;
   }
   // A skipped node stays idle (BT.CPP).
-  if (!fatal_) [[likely]] n.status = s == NodeStatus::kSkipped ? NodeStatus::kIdle : s;
+  if (!fatal_) [[likely]] SetStatus(n, s == NodeStatus::kSkipped ? NodeStatus::kIdle : s);
   return s;
 leaf:
-  if (!fatal_) [[likely]] n.status = s;
+  if (!fatal_) [[likely]] SetStatus(n, s);
   return s;
 }
 
@@ -329,7 +342,7 @@ NodeStatus Executor::TickConditioned(RtNode& n, int32_t i) {
   }
   if (decided) {
     current_ = i;
-    if (!fatal_) n.status = s == NodeStatus::kSkipped ? NodeStatus::kIdle : s;
+    if (!fatal_) SetStatus(n, s == NodeStatus::kSkipped ? NodeStatus::kIdle : s);
   } else {
     s = Dispatch(n, i, n.kind);
   }
@@ -402,6 +415,54 @@ NodeStatus Executor::TickConstant(int32_t i, NodeStatus result) {
   return result;
 }
 
+// A registered ControlNode / DecoratorNode. It is marked RUNNING while its Tick() runs, so that a
+// fatal error's halt reaches the children it started.
+NodeStatus Executor::TickUserParent(RtNode& n, int32_t i) {
+  auto* p = static_cast<ParentNode*>(n.leaf);
+  p->previous_ = n.status;
+  SetStatus(n, NodeStatus::kRunning);
+  NodeStatus s = p->Tick();
+  if (fatal_) [[unlikely]] return NodeStatus::kFailure;
+  if (s == NodeStatus::kIdle || pending_fail_) [[unlikely]] {
+    if (pending_fail_) {
+      pending_fail_ = false;  // OnUnsetRead recorded the reason
+    } else {
+      RecordError(InternalError(Describe(i) + ": Tick() returned IDLE, which a " +
+                                (n.kind == NodeKind::kUserControl ? "ControlNode" : "DecoratorNode") +
+                                " may not return"));
+    }
+    ResetChildren(n);
+    s = NodeStatus::kFailure;
+  }
+  return s;
+}
+
+bool Executor::ChildIndexOk(int32_t parent, int k, const char* call) {
+  if (k >= 0 && k < nodes_[parent].num_children) [[likely]] return true;
+  RecordError(InvalidArgumentError(Describe(parent) + ": " + call + "(" + std::to_string(k) +
+                                   ") but it has " + std::to_string(nodes_[parent].num_children) +
+                                   " children"));
+  return false;
+}
+
+NodeStatus Executor::TickChildOf(int32_t parent, int k) {
+  if (fatal_ || !ChildIndexOk(parent, k, "TickChild")) return NodeStatus::kFailure;
+  const NodeStatus s = Tick(nodes_[parent].children[k]);
+  current_ = parent;
+  return fatal_ ? NodeStatus::kFailure : s;
+}
+
+NodeStatus Executor::ChildStatusOf(int32_t parent, int k) const {
+  if (k < 0 || k >= nodes_[parent].num_children) return NodeStatus::kIdle;
+  return nodes_[nodes_[parent].children[k]].status;
+}
+
+void Executor::HaltChildOf(int32_t parent, int k) {
+  if (!ChildIndexOk(parent, k, "HaltChild")) return;
+  HaltChild(nodes_[parent].children[k]);
+  current_ = parent;
+}
+
 std::span<double> Executor::Theta(int32_t i) {
   const CompiledNode& d = ct_.nodes[i];
   if (d.an_index == 0) return {};
@@ -471,7 +532,7 @@ bool Executor::ReadArgs(RtNode& n, int32_t i, int* a0, int* a1) {
 
 void Executor::HaltChild(int32_t i) {
   if (nodes_[i].status == NodeStatus::kRunning) HaltNode(i);
-  nodes_[i].status = NodeStatus::kIdle;
+  SetStatus(nodes_[i], NodeStatus::kIdle);
 }
 
 void Executor::ResetChildren(const RtNode& n) {
@@ -493,6 +554,11 @@ void Executor::HaltNode(int32_t i) {
     case NodeCategory::kControl:
     case NodeCategory::kDecorator:
       if (n.kind == NodeKind::kTryCatch) HaltTryCatch(n, i);
+      if ((n.kind == NodeKind::kUserControl || n.kind == NodeKind::kUserDecorator) &&
+          n.status == NodeStatus::kRunning) {
+        static_cast<ParentNode*>(n.leaf)->OnHalted();
+        current_ = i;
+      }
       ResetChildren(n);
       // SequenceWithMemory keeps its place when halted (BT.CPP leaves current_child_idx_).
       if (n.kind != NodeKind::kSequenceWithMemory) n.idx = 0;
@@ -500,13 +566,24 @@ void Executor::HaltNode(int32_t i) {
       break;
   }
   const bool was_running = n.status == NodeStatus::kRunning;
-  n.status = NodeStatus::kIdle;
+  SetStatus(n, NodeStatus::kIdle);
   if (n.cond >= 0 && was_running) [[unlikely]] {
     const int32_t on_halted = ct_.conditions[n.cond].post[NodeConditions::kOnHalted];
     ScriptValue ignored;
     if (on_halted >= 0) RunScript(i, on_halted, &ignored);
   }
 }
+
+}  // namespace internal
+
+// parent_node.h, through the engine.
+namespace internal {
+
+int ParentNode::child_count() const { return exec_->ChildCount(node_); }
+NodeStatus ParentNode::TickChild(int k) { return exec_->TickChildOf(node_, k); }
+NodeStatus ParentNode::child_status(int k) const { return exec_->ChildStatusOf(node_, k); }
+void ParentNode::HaltChild(int k) { exec_->HaltChildOf(node_, k); }
+void ParentNode::HaltChildren() { exec_->HaltChildrenOf(node_); }
 
 }  // namespace internal
 }  // namespace btrl::bt

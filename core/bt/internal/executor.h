@@ -20,6 +20,7 @@
 #include "core/bt/node_init.h"
 #include "core/bt/parameter_source.h"
 #include "core/bt/port_handles.h"
+#include "core/bt/status_observer.h"
 #include "core/bt/tree.h"
 #include "core/bt/internal/compiled_tree.h"
 #include "core/common/clock.h"
@@ -80,8 +81,17 @@ class Executor {
   const Blackboard& blackboard() const { return blackboard_; }
   const Tree& tree() const { return *tree_; }
 
+  void SetStatusObserver(StatusObserver* observer) { status_observer_ = observer; }
+
+  // For ControlNode / DecoratorNode (parent_node.h): the children of user node `parent`.
+  int ChildCount(int32_t parent) const { return nodes_[parent].num_children; }
+  NodeStatus TickChildOf(int32_t parent, int k);
+  NodeStatus ChildStatusOf(int32_t parent, int k) const;
+  void HaltChildOf(int32_t parent, int k);
+  void HaltChildrenOf(int32_t parent) { ResetChildren(nodes_[parent]); }
+
   // For NodeInit and the port handles.
-  PortAccess Bind(int node, std::string_view port, PortType type, bool write);
+  PortAccess Bind(int node, std::string_view port, const ValueType& type, bool write);
   void OnUnsetRead(int node, int port);
   const CompiledNode& def(int node) const { return ct_.nodes[node]; }
   const Clock& clock() const { return *clock_; }
@@ -107,6 +117,8 @@ class Executor {
   NodeStatus TickSyncAction(RtNode& n, int32_t i);
   NodeStatus TickStatefulAction(RtNode& n, int32_t i);
   NodeStatus TickConstant(int32_t i, NodeStatus result);
+  NodeStatus TickUserParent(RtNode& n, int32_t i);
+  bool ChildIndexOk(int32_t parent, int k, const char* call);
   // Selects parameters and notifies the observer; false when the tick must stop.
   bool StartAction(int32_t i);
   void EndAction(int32_t i, NodeStatus result, bool halted);
@@ -115,6 +127,12 @@ class Executor {
   // Reads the built-in's integer arguments; false (node fails) when unset or invalid.
   bool ReadArgs(RtNode& n, int32_t i, int* a0, int* a1);
   void SafeHalt();
+  // Every status write goes through here, so a StatusObserver hears each transition.
+  [[gnu::always_inline]] void SetStatus(RtNode& n, NodeStatus s) {
+    if (status_observer_ != nullptr && n.status != s) [[unlikely]] ReportStatus(n, s);
+    n.status = s;
+  }
+  void ReportStatus(const RtNode& n, NodeStatus s);
   void RecordError(Status s);
   void Fail(Status s);  // fatal: the tick stops
   std::string Describe(int32_t i) const;
@@ -133,7 +151,7 @@ class Executor {
   NodeStatus TickRunOnce(RtNode& n, int32_t i);
   // True when entry `slot` was written since node n last looked (and remembers it).
   bool EntryUpdated(RtNode& n, int32_t slot);
-  ScriptEnv Env() { return ScriptEnv{slots_.data(), &declared_, nullptr}; }
+  ScriptEnv Env() { return ScriptEnv{slots_.data(), &declared_, nullptr, &ct_.enums}; }
 
   // control_nodes.cc
   NodeStatus TickSequential(RtNode& n, NodeStatus stop_on);  // Sequence, Fallback
@@ -164,6 +182,7 @@ class Executor {
   Host* host_;
   ParameterSource* params_;
   ActionObserver* observer_;
+  StatusObserver* status_observer_ = nullptr;
   SteadyClock own_clock_;
   const Clock* clock_;
 

@@ -163,17 +163,18 @@ int PortBinder::ResolveSlot(int scope, std::string key) {
   }
 }
 
-Status PortBinder::TypeSlot(int slot, PortType type, int line, const std::string& user) {
+Status PortBinder::TypeSlot(int slot, const ValueType& type, int line, const std::string& user) {
   SlotDef& def = out_->slots[slot];
   def.port_typed = true;
   if (!def.typed) {
     def.typed = true;
-    def.type = type;
-    if (def.initial && type != PortType::kString) {
-      auto v = ParsePortValue(type, std::get<std::string>(*def.initial));
+    def.type = type.type;
+    def.custom = type.custom;
+    if (def.initial && type.type != PortType::kString) {
+      auto v = ParsePortValue(type, std::get<std::string>(*def.initial), &out_->enums);
       if (!v.ok()) {
         return Error(slot_lines_[slot], "SubTree port '" + def.key + "' is used as " +
-                                            PortTypeName(type) + " by " + user + " (line " +
+                                            type.name() + " by " + user + " (line " +
                                             std::to_string(line) + "): " + v.status().message());
       }
       def.initial = std::move(v).value();
@@ -181,9 +182,10 @@ Status PortBinder::TypeSlot(int slot, PortType type, int line, const std::string
     if (slot_lines_[slot] == 0) slot_lines_[slot] = line;
     return Status::Ok();
   }
-  if (def.type != type) {
-    return Error(line, user + " has type " + PortTypeName(type) + ", but blackboard entry '" +
-                           def.key + "' already has type " + PortTypeName(def.type) +
+  if (!(ValueType{def.type, def.custom} == type)) {
+    return Error(line, user + " has type " + type.name() + ", but blackboard entry '" +
+                           def.key + "' already has type " +
+                           ValueType{def.type, def.custom}.name() +
                            " (line " + std::to_string(slot_lines_[slot]) + ")");
   }
   return Status::Ok();
@@ -245,7 +247,7 @@ Status PortBinder::BindValue(CompiledNode* node, size_t port, std::string_view v
     if (key == "=") key = p.name();
     if (key.empty()) return Error(node->line, user + ": empty blackboard key {}");
     const int slot = ResolveSlot(root ? kRootScope : scope, key);
-    BTRL_RETURN_IF_ERROR(TypeSlot(slot, p.type(), node->line, user));
+    BTRL_RETURN_IF_ERROR(TypeSlot(slot, p.value_type(), node->line, user));
     out_->slots[slot].declared = true;
     node->bindings[port] = {PortBinding::Kind::kBlackboard, slot, std::string(Trim(value))};
     return Status::Ok();
@@ -260,7 +262,7 @@ Status PortBinder::BindValue(CompiledNode* node, size_t port, std::string_view v
                                  " port: its value must be a blackboard reference such as {key}, "
                                  "got " + Quoted(value));
   }
-  auto v = ParsePortValue(p.type(), value);
+  auto v = ParsePortValue(p.value_type(), value, &out_->enums);
   if (!v.ok()) return Error(node->line, "bad value for " + user + ": " + v.status().message());
   out_->literals.push_back(std::move(v).value());
   node->bindings[port] = {PortBinding::Kind::kLiteral,

@@ -56,7 +56,7 @@ class PortBinder {
   int ResolveKey(int scope, std::string_view key, bool root);
 
   // Fixes or checks the type of a slot for a port; `user` names the port for messages.
-  Status TypeSlot(int slot, PortType type, int line, const std::string& user);
+  Status TypeSlot(int slot, const ValueType& type, int line, const std::string& user);
 
  private:
   struct Remap {

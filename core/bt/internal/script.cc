@@ -543,13 +543,14 @@ class Evaluator {
     }
     // A dynamic entry (no port is bound to it) takes the value's own type on :=, and when the
     // value does not convert to its current type.
-    auto converted = ScriptToPort(v, TypeOf(slot.value));
+    auto converted = ScriptToPortLike(v, slot.value, env_.enums);
     if (slot.dynamic && (e.op == ScriptOp::kCreate || !converted.ok())) {
       converted = ScriptToPort(v, NaturalType(v));
     }
     if (!converted.ok()) {
       return Error(e, "cannot store " + std::string(TypeName(v)) + " in '" + e.text + "' (" +
-                          PortTypeName(TypeOf(slot.value)) + "): " + converted.status().message());
+                          ValueTypeOfValue(slot.value).name() + "): " +
+                          converted.status().message());
     }
     slot.value = std::move(converted).value();
     slot.set = true;
@@ -622,8 +623,29 @@ StatusOr<PortValue> ScriptToPort(const ScriptValue& v, PortType type) {
     case PortType::kDoubleVector:
       if (v.type == T::kNumber) return PortValue(std::vector<double>{v.number});
       return InvalidArgumentError("expected a list of numbers");
+    case PortType::kCustom: break;
   }
   return InvalidArgumentError("unsupported type");
+}
+
+StatusOr<PortValue> ScriptToPortLike(const ScriptValue& v, const PortValue& like,
+                                     const EnumTable* enums) {
+  const auto* c = std::get_if<CustomValue>(&like);
+  if (c == nullptr || c->type() == nullptr) return ScriptToPort(v, TypeOf(like));
+  const CustomType* type = c->type();
+  CustomValue out(type);
+  if (v.type == ScriptValue::Type::kString) {
+    BTRL_RETURN_IF_ERROR(type->Parse(v.text, enums, out.get()));
+    return PortValue(std::move(out));
+  }
+  int64_t n = 0;
+  if (v.type == ScriptValue::Type::kNumber && ToInteger(v, &n) && type->FromInteger(n, out.get())) {
+    return PortValue(std::move(out));
+  }
+  return InvalidArgumentError("expected " + std::string(type->FromInteger(0, out.get())
+                                                            ? "an integral number or a name"
+                                                            : "its text") +
+                              " for " + type->name());
 }
 
 ScriptValue PortToScript(const PortValue& v) {
@@ -634,6 +656,13 @@ ScriptValue PortToScript(const PortValue& v) {
     case PortType::kDouble: return ScriptValue::Number(std::get<double>(v));
     case PortType::kString: return ScriptValue::String(std::get<std::string>(v));
     case PortType::kDoubleVector: return ScriptValue::String(FormatPortValue(v));
+    case PortType::kCustom: {
+      const CustomValue& c = std::get<CustomValue>(v);
+      if (c.get() == nullptr) return {};
+      int64_t n = 0;
+      if (c.type()->ToInteger(c.get(), &n)) return ScriptValue::Number(static_cast<double>(n));
+      return ScriptValue::String(c.type()->Format(c.get()));
+    }
   }
   return {};
 }

@@ -97,6 +97,7 @@ struct ScriptEnv {
   Slot* slots = nullptr;
   const std::vector<uint8_t>* declared = nullptr;  // may be null: nothing declared
   const std::vector<std::string>* keys = nullptr;  // may be null
+  const EnumTable* enums = nullptr;                // may be null: enum entries take numbers only
 };
 
 // Runs every statement; *result is the last one's value.
@@ -107,6 +108,11 @@ StatusOr<bool> ScriptTruth(const ScriptValue& v);
 
 // Converts a script value to a port value of `type` (a number to int must be integral).
 StatusOr<PortValue> ScriptToPort(const ScriptValue& v, PortType type);
+// As ScriptToPort, to the type of `like` (a custom type: an enum from a number or a name in
+// `enums`, any custom type from its text).
+StatusOr<PortValue> ScriptToPortLike(const ScriptValue& v, const PortValue& like,
+                                     const EnumTable* enums);
+// Enums become numbers, other custom values their text.
 ScriptValue PortToScript(const PortValue& v);
 
 // The static type a script's assignment gives a new entry: the type of expression `e` as far as it

@@ -45,10 +45,10 @@ NodeStatus Executor::TickSetBlackboard(int32_t i) {
       RecordError(FailedPreconditionError(Describe(i) + ": value reads blackboard entry '" +
                                           ct_.slots[d.slots[1]].key + "', which is not set"));
       result = NodeStatus::kFailure;
-    } else if (TypeOf(from.value) == TypeOf(to.value)) {
+    } else if (ValueTypeOfValue(from.value) == ValueTypeOfValue(to.value)) {
       to.value = from.value;
     } else {
-      auto v = ScriptToPort(PortToScript(from.value), TypeOf(to.value));
+      auto v = ScriptToPortLike(PortToScript(from.value), to.value, &ct_.enums);
       if (v.ok()) {
         to.value = std::move(v).value();
       } else {
@@ -109,7 +109,7 @@ NodeStatus Executor::TickWasEntryUpdated(RtNode& n, int32_t i) {
 NodeStatus Executor::TickEntryUpdated(RtNode& n, int32_t i, NodeStatus if_not_updated) {
   const int32_t child = n.children[0];
   if (n.idx == 0 && !EntryUpdated(n, ct_.nodes[i].slots[0])) return if_not_updated;
-  n.status = NodeStatus::kRunning;
+  SetStatus(n, NodeStatus::kRunning);
   const NodeStatus s = Tick(child);
   n.idx = s == NodeStatus::kRunning ? 1 : 0;
   if (IsCompleted(s)) HaltChild(child);
@@ -127,7 +127,7 @@ NodeStatus Executor::TickPrecondition(RtNode& n, int32_t i) {
     if (!truth) return static_cast<NodeStatus>(d.param);
     n.idx = 1;
   }
-  n.status = NodeStatus::kRunning;
+  SetStatus(n, NodeStatus::kRunning);
   const NodeStatus s = Tick(child);
   if (s != NodeStatus::kRunning) {
     n.idx = 0;
@@ -143,7 +143,7 @@ NodeStatus Executor::TickRunOnce(RtNode& n, int32_t i) {
     return ct_.nodes[i].param != 0 ? NodeStatus::kSkipped : static_cast<NodeStatus>(n.t0 - 1);
   }
   const int32_t child = n.children[0];
-  n.status = NodeStatus::kRunning;
+  SetStatus(n, NodeStatus::kRunning);
   const NodeStatus s = Tick(child);
   if (IsCompleted(s)) {
     n.t0 = 1 + static_cast<int64_t>(s);
@@ -207,7 +207,7 @@ NodeStatus Executor::TickQueueLoop(RtNode& n, int32_t i) {
     }
   }
   if (!popped && n.idx == 0) return static_cast<NodeStatus>(d.param);
-  n.status = NodeStatus::kRunning;
+  SetStatus(n, NodeStatus::kRunning);
   const int32_t child = n.children[0];
   const NodeStatus s = Tick(child);
   n.idx = s == NodeStatus::kRunning ? 1 : 0;

@@ -41,6 +41,8 @@ NodeKind KindOfLeaf(LeafKind kind) {
     case LeafKind::kCondition: return NodeKind::kCondition;
     case LeafKind::kSyncAction: return NodeKind::kSyncAction;
     case LeafKind::kStatefulAction: return NodeKind::kStatefulAction;
+    case LeafKind::kControl: return NodeKind::kUserControl;
+    case LeafKind::kDecorator: return NodeKind::kUserDecorator;
   }
   return NodeKind::kSyncAction;
 }
@@ -105,6 +107,7 @@ Status TreeCompiler::LoadOnly(std::string_view xml, std::vector<std::string>* id
 StatusOr<std::unique_ptr<CompiledTree>> TreeCompiler::Compile(std::string_view xml,
                                                               const std::string& main_id) {
   std::vector<std::string> stack;
+  out_->enums = factory_.scripting_enums();
   const bool has_main_doc = !xml.empty() || factory_.documents().empty();
   if (has_main_doc) {
     BTRL_RETURN_IF_ERROR(LoadDocument(std::string(xml), out_->source, true, 0, &stack));
@@ -148,11 +151,12 @@ StatusOr<std::unique_ptr<CompiledTree>> TreeCompiler::Compile(std::string_view x
     CompiledNode& n = out_->nodes[i];
     if (n.kind != NodeKind::kSetBlackboard || n.slots[1] >= 0) continue;
     const SlotDef& target = out_->slots[n.slots[0]];
-    auto v = ParsePortValue(target.type, n.texts[1]);
+    const ValueType target_type{target.type, target.custom};
+    auto v = ParsePortValue(target_type, n.texts[1], &out_->enums);
     if (!v.ok()) {
       return InvalidArgumentError(out_->Where(n) + "SetBlackboard value \"" + n.texts[1] +
                                   "\" for entry '" + target.key + "' (" +
-                                  PortTypeName(target.type) + "): " + v.status().message());
+                                  target_type.name() + "): " + v.status().message());
     }
     n.values.assign(1, std::move(v).value());
   }
@@ -511,6 +515,7 @@ StatusOr<int32_t> TreeCompiler::ExpandSubTree(const XMLElement* e,
     CompiledNode& node = out_->nodes.back();
     node.kind = NodeKind::kSubTree;
     node.id = "SubTree";
+    node.subtree_id = id;
     node.name = std::move(name);
     node.path = path;
     node.line = line;

@@ -229,7 +229,7 @@ Status TreeCompiler::BindRaw(CompiledNode* node, const std::vector<XmlAttr>& raw
         }
         const int slot = binder_.ResolveKey(scope, vkey, vroot);
         out_->slots[slot].declared = true;
-        BTRL_RETURN_IF_ERROR(binder_.TypeSlot(slot, node->value_type, node->line,
+        BTRL_RETURN_IF_ERROR(binder_.TypeSlot(slot, ValueType{node->value_type}, node->line,
                                               "port 'value' of " + node->id));
         node->slots.push_back(slot);
       } else {
@@ -257,7 +257,7 @@ Status TreeCompiler::FinishScripts() {
         SlotDef& d = out_->slots[e.slot];
         if (d.typed || d.initial) continue;
         const int t = InferScriptType(script, e.a, slot_type);
-        if (t < 0) continue;
+        if (t < 0 || t == static_cast<int>(PortType::kCustom)) continue;
         d.typed = true;
         d.type = static_cast<PortType>(t);
       }
