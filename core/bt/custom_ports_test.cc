@@ -177,7 +177,7 @@ TEST_F(CustomPortsTest, ABadLiteralIsALoadErrorNamingFileLineAndTheConvertersRea
   auto tree = Load(R"(<Sequence>
     <GoTo goal="1.5"/></Sequence>)");
   ASSERT_FALSE(tree.ok());
-  EXPECT_THAT(tree.status().message(), HasSubstr("custom.xml:2: bad value for port 'goal' of GoTo"));
+  EXPECT_THAT(tree.status().message(), HasSubstr("custom.xml:4: bad value for port 'goal' of GoTo"));
   EXPECT_THAT(tree.status().message(), HasSubstr("expected x,y (Pose2D), got \"1.5\""));
 }
 
@@ -305,8 +305,8 @@ TEST_F(CustomPortsTest, TreeNodesModelNamesTheCustomTypesAndFormatsDefaults) {
   const std::string model = h.factory.TreeNodesModelXml();
   EXPECT_THAT(model, HasSubstr(R"(<input_port name="goal" type="btrl::bt::Pose2D" default="1,2">)"));
   EXPECT_THAT(model, HasSubstr(R"(<input_port name="color" type="btrl::bt::Color"/>)"));
-  EXPECT_THAT(model, HasSubstr(R"(name="ids" type="std::vector<int>")"));
-  EXPECT_THAT(model, HasSubstr(R"(name="names" type="std::vector<std::string>")"));
+  EXPECT_THAT(model, HasSubstr(R"(name="ids" type="std::vector&lt;int&gt;")"));  // XML-escaped
+  EXPECT_THAT(model, HasSubstr(R"(name="names" type="std::vector&lt;std::string&gt;")"));
 }
 
 TEST_F(CustomPortsTest, AHandleOfAnotherTypeThanDeclaredFailsInstantiation) {

@@ -201,7 +201,7 @@ TEST(BtlogLoggerTest, WritesTheFileLogger2LayoutAndReadsBack) {
   }
   EXPECT_THAT(records, ElementsAre("0:1:RUNNING", "0:2:RUNNING", "0:3:RUNNING",  // tick 1
                                    "1500:3:SUCCESS", "1500:3:IDLE", "1500:2:SUCCESS",
-                                   "1500:4:RUNNING", "1500:4:SUCCESS",  // Move: one tick
+                                   "1500:4:SUCCESS",  // Move succeeds in OnStart
                                    "1500:2:IDLE", "1500:4:IDLE", "1500:1:SUCCESS",
                                    "1500:1:IDLE"));
 }

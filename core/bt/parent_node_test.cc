@@ -152,7 +152,7 @@ TEST_F(UserParentTest, GenericTagsWorkAndMustMatchTheKind) {
   auto bad = Tree::FromText(testing::MainTree(R"(<Decorator ID="Alternate"><Sync/></Decorator>)"),
                             h.factory, "g.xml");
   ASSERT_FALSE(bad.ok());
-  EXPECT_THAT(bad.status().message(), HasSubstr("g.xml:1: <Decorator ID=\"Alternate\">"));
+  EXPECT_THAT(bad.status().message(), HasSubstr("g.xml:3: <Decorator ID=\"Alternate\">"));
   EXPECT_THAT(bad.status().message(), HasSubstr("Alternate is a Control node"));
 }
 
@@ -195,7 +195,7 @@ TEST_F(UserParentTest, ChildCountsAreCheckedAtLoad) {
                             h.factory, "c.xml");
   ASSERT_FALSE(two.ok());
   EXPECT_THAT(two.status().message(),
-              HasSubstr("c.xml:1: decorator SucceedAfter must have exactly one child, has 2"));
+              HasSubstr("c.xml:3: decorator SucceedAfter must have exactly one child, has 2"));
   auto none = Tree::FromText(testing::MainTree(R"(<Alternate/>)"), h.factory, "c.xml");
   ASSERT_FALSE(none.ok());
   EXPECT_THAT(none.status().message(),

@@ -270,6 +270,7 @@ Status TreeCompiler::FinishScripts() {
     if (!to.typed && from.typed) {
       to.typed = true;
       to.type = from.type;
+      to.custom = from.custom;
     }
   }
   return Status::Ok();
