@@ -10,13 +10,14 @@ std::string_view OutcomeName(Outcome o) {
     case Outcome::kForbidden: return "forbidden";
     case Outcome::kTimeout: return "timeout";
     case Outcome::kFailure: return "failure";
+    case Outcome::kSafetyStop: return "safety_stop";
   }
   return "unknown";
 }
 
 std::optional<Outcome> OutcomeFromName(std::string_view name) {
   for (Outcome o : {Outcome::kRunning, Outcome::kSuccess, Outcome::kCollision, Outcome::kForbidden,
-                    Outcome::kTimeout, Outcome::kFailure}) {
+                    Outcome::kTimeout, Outcome::kFailure, Outcome::kSafetyStop}) {
     if (OutcomeName(o) == name) return o;
   }
   return std::nullopt;

@@ -14,6 +14,7 @@ enum class Outcome {
   kForbidden,  // the robot entered the forbidden region (obstacle2d-forbidden)
   kTimeout,    // the way-point budget ran out (BT) or the time limit truncated it (flat SAC)
   kFailure,    // the tree failed for another reason (e.g. a box dropped in pivoting)
+  kSafetyStop, // a robot safety limit stopped the motion (workspace, speed, force, stale state)
 };
 
 std::string_view OutcomeName(Outcome o);

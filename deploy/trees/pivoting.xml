@@ -17,7 +17,7 @@
         </ReactiveFallback>
         <MoveRelative dx="{theta_1_dx}" dz="{theta_1_dz}"/>
         <MoveRelative dx="{theta_2_dx}" dz="{theta_2_dz}"/>
-        <MoveToX x="0.30" dz="{theta_3_dz}"/>
+        <MoveToX x="0.34" dz="{theta_3_dz}"/>
       </Sequence>
     </ReactiveSequence>
   </BehaviorTree>

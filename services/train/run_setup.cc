@@ -29,8 +29,9 @@ StatusOr<RunSetup> BuildRunSetup(const TrainOptions& o) {
   BTRL_ASSIGN_OR_RETURN(r.method, rollout::FindMethod(o.method));
   BTRL_ASSIGN_OR_RETURN(r.task, sim::MakeTask(o.task));
   BTRL_RETURN_IF_ERROR(r.method->Supports(*r.task));
-  r.plan = rollout::MakeRunPlan(r.task->context_space(), o.seed, o.num_contexts, o.num_validation,
-                                o.validation_seed, o.context_order);
+  BTRL_ASSIGN_OR_RETURN(r.plan, rollout::MakeRunPlan(*r.task, o.seed, o.num_contexts,
+                                                     o.num_validation, o.validation_seed,
+                                                     o.context_order));
   BTRL_ASSIGN_OR_RETURN(auto probe, r.method->NewActor(*r.task, {.one_hot_index = o.one_hot_index}));
   r.obs_dim = probe->obs_dim();
   r.action_dim = probe->action_dim();

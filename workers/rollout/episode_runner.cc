@@ -30,6 +30,7 @@ StatusOr<EpisodeSummary> RunEpisode(bt::TreeInstance& instance, EpisodeWorld& wo
   world.Finish(status);
   s.outcome = world.outcome();
   s.steps = world.steps();
+  s.reason = world.outcome_reason();
   return s;
 }
 

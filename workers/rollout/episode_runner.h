@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <string>
 
 #include "core/bt/tree_instance.h"
 #include "core/common/status.h"
@@ -17,6 +18,7 @@ struct EpisodeSummary {
   tasks::Outcome outcome = tasks::Outcome::kRunning;
   int64_t ticks = 0;
   int steps = 0;  // world.steps() at the end
+  std::string reason;  // world.outcome_reason() at the end
 };
 
 struct RunEpisodeOptions {

@@ -5,6 +5,11 @@
 // Rewards are unscaled task rewards; they accrue as the nodes act (e.g. per way-point) and are
 // collected with TakeReward(), so a caller can attribute them to the action that was running.
 //
+// The context c given to Reset sets the episode up (obstacle2d: the obstacle; pivoting: the box the
+// operator places). context() is what the upper-level policy observes: the same c for most tasks,
+// but a world may measure it during the episode (pivoting: the finger's x at contact), and then
+// context_known() is false until it has.
+//
 // Thread safety: none; one episode, one thread.
 #pragma once
 
@@ -33,8 +38,10 @@ class EpisodeWorld : public bt::Host {
   // Starts a new episode in context c. An invalid context is an error naming the dimension and
   // leaves the world unchanged.
   virtual Status Reset(const tasks::Context& c) = 0;
-  // The context this episode runs in.
+  // The context the upper-level policy observes (see above); always of the task's
+  // observed_context_space() size, meaningful only while context_known().
   virtual const tasks::Context& context() const = 0;
+  virtual bool context_known() const { return true; }
   // Size and value of the state x the upper-level policy observes (obstacle2d: [x, z]).
   virtual int state_dim() const = 0;
   virtual void State(std::span<float> x) const = 0;
@@ -57,6 +64,9 @@ class EpisodeWorld : public bt::Host {
   // completion reward (collected by the next TakeReward()).
   virtual void Finish(bt::NodeStatus root) = 0;
   virtual tasks::Outcome outcome() const = 0;
+  // Why a finished episode failed, in words ("safety: force 41.2 N exceeds ..."); empty if it
+  // succeeded or the world gives no reason.
+  virtual std::string outcome_reason() const { return {}; }
   // The episode's clock (simulated time in simulation, wall time on a robot).
   virtual const Clock& clock() const = 0;
   // Motion steps executed so far (obstacle2d: way-points).

@@ -44,6 +44,7 @@ class BtActor final : public EpisodeActor {
     EpisodeResult r;
     r.outcome = summary->outcome;
     r.steps = summary->steps;
+    r.reason = summary->reason;
     r.episode_return = world_->episode_return();
     r.transitions = static_cast<int>(source_->transitions().size());
     return r;
@@ -109,7 +110,7 @@ class BtSacMethod final : public Method {
     BTRL_RETURN_IF_ERROR(Supports(task));
     auto world = task.NewWorld();
     auto source = std::make_unique<StepBasedSource>(
-        task.tree().parameter_space(), task.context_space().size(), world->state_dim(),
+        task.tree().parameter_space(), task.observed_context_space().size(), world->state_dim(),
         o.one_hot_index ? IndexEncoding::kOneHot : IndexEncoding::kScalar);
     return std::unique_ptr<EpisodeActor>(
         new BtActor<StepBasedSource>(task, std::move(world), std::move(source)));
@@ -125,7 +126,7 @@ class BtSacEpisodeMethod final : public Method {
     BTRL_RETURN_IF_ERROR(Supports(task));
     auto world = task.NewWorld();
     auto source = std::make_unique<EpisodeBasedSource>(task.tree().parameter_space(),
-                                                       task.context_space().size());
+                                                       task.observed_context_space().size());
     return std::unique_ptr<EpisodeActor>(
         new BtActor<EpisodeBasedSource>(task, std::move(world), std::move(source)));
   }

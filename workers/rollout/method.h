@@ -35,6 +35,7 @@ struct EpisodeResult {
   tasks::Outcome outcome = tasks::Outcome::kRunning;
   int steps = 0;              // motion steps (way-points)
   int transitions = 0;        // handed to the sink
+  std::string reason;         // why it failed, if the world says (EpisodeWorld::outcome_reason)
 };
 
 class EpisodeActor {

@@ -57,4 +57,27 @@ RunPlan MakeRunPlan(const tasks::ContextSpace& space, int64_t seed, int num_cont
   return p;
 }
 
+StatusOr<RunPlan> MakeRunPlan(const Task& task, int64_t seed, int num_contexts, int num_validation,
+                              uint64_t validation_seed, ContextOrder order) {
+  const std::optional<FixedContexts> fixed = task.fixed_contexts();
+  if (!fixed.has_value()) {
+    return MakeRunPlan(task.context_space(), seed, num_contexts, num_validation, validation_seed,
+                       order);
+  }
+  if (num_contexts != static_cast<int>(fixed->training.size())) {
+    return InvalidArgumentError("task " + task.name() + " trains on its set " + fixed->training_set +
+                                " of " + std::to_string(fixed->training.size()) +
+                                " contexts; the number of contexts must be " +
+                                std::to_string(fixed->training.size()) + ", got " +
+                                std::to_string(num_contexts));
+  }
+  RunPlan p;
+  p.seed = seed;
+  p.seeds = DeriveSeeds(seed, num_contexts);
+  p.order = order;
+  p.training = fixed->training;
+  p.validation = fixed->validation;
+  return p;
+}
+
 }  // namespace btrl::rollout

@@ -17,6 +17,7 @@
 #include "core/common/random.h"
 #include "core/common/status.h"
 #include "core/tasks/context.h"
+#include "workers/rollout/task.h"
 
 namespace btrl::rollout {
 
@@ -58,5 +59,11 @@ struct RunPlan {
 
 RunPlan MakeRunPlan(const tasks::ContextSpace& space, int64_t seed, int num_contexts,
                     int num_validation, uint64_t validation_seed, ContextOrder order);
+
+// The plan for a task: the Latin hypercubes above, or the task's fixed lists
+// (Task::fixed_contexts), whose training set must then have num_contexts contexts (an error names
+// the set and its size otherwise); num_validation and validation_seed do not apply to them.
+StatusOr<RunPlan> MakeRunPlan(const Task& task, int64_t seed, int num_contexts, int num_validation,
+                              uint64_t validation_seed, ContextOrder order);
 
 }  // namespace btrl::rollout

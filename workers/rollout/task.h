@@ -10,6 +10,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,13 +27,31 @@ struct TaskOptions {
   int num_actions = 3;    // K: parameterized motions in the tree
   std::string tree_file;  // empty: the task's built-in tree for K
   std::string tree_text;  // non-empty: the tree's XML itself (tree_file then only names it)
+  // Tasks with fixed context lists (Task::fixed_contexts): the named training set; empty, the
+  // task's default (pivoting-sim: pi_i). Tasks without reject a non-empty value.
+  std::string training_set;
+};
+
+// A task's own context lists, for tasks whose variations are a fixed dataset rather than a range
+// to sample (pivoting: 16 boxes). Contexts are Reset() contexts (context_space()).
+struct FixedContexts {
+  std::string training_set;                 // its name (pivoting: pi_i, pi_es, pi_el)
+  std::vector<tasks::Context> training;     // trained on, in cycle order
+  std::vector<tasks::Context> validation;   // every run's evaluation list
 };
 
 class Task {
  public:
   virtual ~Task() = default;
   virtual const std::string& name() const = 0;
+  // The space of the contexts episodes are set up with (EpisodeWorld::Reset).
   virtual const tasks::ContextSpace& context_space() const = 0;
+  // The space of the context the upper-level policy observes (EpisodeWorld::context()): the same
+  // by default; pivoting observes the measured x at contact instead of the box's length.
+  virtual const tasks::ContextSpace& observed_context_space() const { return context_space(); }
+  // The task's fixed training and validation lists; nullopt: runs sample Latin hypercubes over
+  // context_space() (obstacle2d).
+  virtual std::optional<FixedContexts> fixed_contexts() const { return std::nullopt; }
   // SAC learns from reward * reward_scale (SPEC.md §3).
   virtual double reward_scale() const = 0;
   virtual const bt::Tree& tree() const = 0;

@@ -40,6 +40,10 @@ void StepBasedSource::Observe(int an_index, std::vector<float>* obs) const {
 
 Status StepBasedSource::SelectParameters(const bt::ParameterizedAction& an, std::span<double> theta) {
   BTRL_CHECK(world_ != nullptr) << "StepBasedSource used outside BeginEpisode/EndEpisode";
+  if (!world_->context_known()) {
+    return FailedPreconditionError("AN " + std::to_string(an.index) +
+                                   " started before the world measured the episode's context");
+  }
   std::vector<float> obs;
   Observe(an.index, &obs);
   const double reward = world_->TakeReward();
@@ -53,6 +57,9 @@ Status StepBasedSource::SelectParameters(const bt::ParameterizedAction& an, std:
   Status s = policy_->Act(obs, action_);
   if (!s.ok()) return s.WithContext("upper-level policy at AN " + std::to_string(an.index));
   Transition t;
+  // Rewards earned before the first parameterized AN (pivoting's AN1, which detects the box) count
+  // towards the first transition, so the transitions' rewards add up to the episode return.
+  if (transitions_.empty()) t.reward = reward;
   t.obs = std::move(obs);
   t.action = action_;
   t.an_index = an.index;
@@ -100,6 +107,10 @@ void EpisodeBasedSource::BeginEpisode(EpisodeWorld* world, Policy* policy, Trans
 
 Status EpisodeBasedSource::SelectParameters(const bt::ParameterizedAction& an, std::span<double> theta) {
   BTRL_CHECK(world_ != nullptr) << "EpisodeBasedSource used outside BeginEpisode/EndEpisode";
+  if (!world_->context_known()) {
+    return FailedPreconditionError("AN " + std::to_string(an.index) +
+                                   " started before the world measured the episode's context");
+  }
   if (transitions_.empty()) {
     Transition t;
     const tasks::Context& c = world_->context();

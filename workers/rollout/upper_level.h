@@ -5,7 +5,9 @@
 //    o = [c, i, x] and asks the policy for theta_hat in [-1, 1]^p; AN i uses its first m^i
 //    components, rescaled to their bounds. One transition per parameterized AN; its reward is
 //    everything earned until the next parameterized AN starts (following non-parameterized ANs and
-//    the completion reward included).
+//    the completion reward included); the first one also gets what was earned before it (a
+//    non-parameterized AN that ran first). c is read when the AN starts, so a world may measure
+//    it during the episode (EpisodeWorld::context_known()).
 //  - EpisodeBasedSource: observes o = c once, at the first parameterized AN, and asks for all m
 //    components at once; one transition per episode with the whole return.
 //  - FixedThetaSource: a given m-vector (rollouts, BT-BO, benchmarks).

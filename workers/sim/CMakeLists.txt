@@ -12,11 +12,20 @@ add_library(btrl_sim
   obstacle2d_world.cc
   obstacle2d_nodes.cc
   flat_obstacle2d_env.cc
+  pivoting_scene.cc
+  pivoting_world.cc
+  pivoting_nodes.cc
   task.cc
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_trees.cc)
-target_link_libraries(btrl_sim PUBLIC btrl_rollout btrl_bt btrl_tasks btrl_common PRIVATE PkgConfig::BULLET)
+target_link_libraries(btrl_sim PUBLIC btrl_rollout btrl_robot btrl_bt btrl_tasks btrl_common PRIVATE PkgConfig::BULLET)
 
 btrl_test(NAME sim_test
   SOURCES obstacle_scene_test.cc obstacle2d_episode_test.cc flat_obstacle2d_env_test.cc
           builtin_trees_test.cc
   LIBS btrl_sim tinyxml2::tinyxml2)
+
+btrl_test(NAME pivoting_test SOURCES pivoting_test.cc LIBS btrl_sim TIMEOUT 120)
+
+# Real-time factor of the pivoting scene at 1 kHz and the wall cost of one episode.
+add_executable(pivoting_bench pivoting_bench.cc)
+target_link_libraries(pivoting_bench PRIVATE btrl_sim)

@@ -2,10 +2,13 @@
 
 #include "core/bt/factory.h"
 #include "core/tasks/obstacle2d_rules.h"
+#include "core/tasks/pivoting_rules.h"
 #include "workers/sim/builtin_trees.h"
 #include "workers/sim/flat_obstacle2d_env.h"
 #include "workers/sim/obstacle2d_nodes.h"
 #include "workers/sim/obstacle2d_world.h"
+#include "workers/sim/pivoting_nodes.h"
+#include "workers/sim/pivoting_world.h"
 
 namespace btrl::sim {
 namespace {
@@ -34,29 +37,85 @@ class Obstacle2dTask final : public rollout::Task {
   std::string source_;
 };
 
+class PivotingTask final : public rollout::Task {
+ public:
+  PivotingTask(std::string name, std::shared_ptr<const bt::Tree> tree, std::string source,
+               rollout::FixedContexts contexts)
+      : name_(std::move(name)),
+        tree_(std::move(tree)),
+        source_(std::move(source)),
+        contexts_(std::move(contexts)) {}
+
+  const std::string& name() const override { return name_; }
+  const tasks::ContextSpace& context_space() const override { return tasks::pivoting::SetupSpace(); }
+  const tasks::ContextSpace& observed_context_space() const override {
+    return tasks::pivoting::ObservedSpace();
+  }
+  std::optional<rollout::FixedContexts> fixed_contexts() const override { return contexts_; }
+  double reward_scale() const override { return tasks::pivoting::kRewardScale; }
+  const bt::Tree& tree() const override { return *tree_; }
+  const std::string& tree_source() const override { return source_; }
+  std::unique_ptr<rollout::EpisodeWorld> NewWorld() const override {
+    return std::make_unique<PivotingWorld>();
+  }
+
+ private:
+  std::string name_;
+  std::shared_ptr<const bt::Tree> tree_;
+  std::string source_;
+  rollout::FixedContexts contexts_;
+};
+
+// The tree of `options`: its text, its file, or the built-in `builtin` (deploy/trees/<builtin>.xml).
+StatusOr<std::shared_ptr<const bt::Tree>> LoadTree(const rollout::TaskOptions& options,
+                                                   const bt::Factory& factory,
+                                                   const std::string& builtin, std::string* source) {
+  if (!options.tree_text.empty()) {
+    *source = options.tree_file.empty() ? "<tree text>" : options.tree_file;
+    return bt::Tree::FromText(options.tree_text, factory, *source);
+  }
+  if (!options.tree_file.empty()) {
+    *source = options.tree_file;
+    return bt::Tree::FromFile(options.tree_file, factory);
+  }
+  BTRL_ASSIGN_OR_RETURN(std::string xml, BuiltinTree(builtin));
+  *source = "deploy/trees/" + builtin + ".xml";
+  return bt::Tree::FromText(xml, factory, *source);
+}
+
 StatusOr<std::unique_ptr<rollout::Task>> MakeObstacle2d(const rollout::TaskOptions& options) {
   if (options.num_actions < 3 || options.num_actions > 6) {
     return InvalidArgumentError(options.name + " supports K = 3..6 parameterized motions, got " +
                                 std::to_string(options.num_actions));
   }
+  if (!options.training_set.empty()) {
+    return InvalidArgumentError(options.name + " samples its training contexts; it has no named "
+                                "training set ('" + options.training_set + "' given)");
+  }
   bt::Factory factory;
   BTRL_RETURN_IF_ERROR(RegisterObstacle2dNodes(factory));
   std::string source;
-  StatusOr<std::shared_ptr<const bt::Tree>> tree = NotFoundError("");
-  if (!options.tree_text.empty()) {
-    source = options.tree_file.empty() ? "<tree text>" : options.tree_file;
-    tree = bt::Tree::FromText(options.tree_text, factory, source);
-  } else if (!options.tree_file.empty()) {
-    source = options.tree_file;
-    tree = bt::Tree::FromFile(options.tree_file, factory);
-  } else {
-    const std::string key = options.name + "_k" + std::to_string(options.num_actions);
-    BTRL_ASSIGN_OR_RETURN(std::string xml, BuiltinTree(key));
-    source = "deploy/trees/" + key + ".xml";
-    tree = bt::Tree::FromText(xml, factory, source);
+  BTRL_ASSIGN_OR_RETURN(
+      auto tree,
+      LoadTree(options, factory, options.name + "_k" + std::to_string(options.num_actions), &source));
+  return std::unique_ptr<rollout::Task>(new Obstacle2dTask(options.name, tree, source));
+}
+
+StatusOr<std::unique_ptr<rollout::Task>> MakePivoting(const rollout::TaskOptions& options) {
+  if (options.num_actions != 3) {
+    return InvalidArgumentError(options.name + " has K = 3 parameterized motions, got " +
+                                std::to_string(options.num_actions));
   }
-  if (!tree.ok()) return tree.status();
-  return std::unique_ptr<rollout::Task>(new Obstacle2dTask(options.name, *tree, source));
+  rollout::FixedContexts contexts;
+  contexts.training_set = options.training_set.empty() ? "pi_i" : options.training_set;
+  BTRL_ASSIGN_OR_RETURN(contexts.training, tasks::pivoting::TrainingContexts(contexts.training_set));
+  contexts.validation = tasks::pivoting::AllBoxes();
+  bt::Factory factory;
+  BTRL_RETURN_IF_ERROR(RegisterPivotingNodes(factory));
+  std::string source;
+  BTRL_ASSIGN_OR_RETURN(auto tree, LoadTree(options, factory, "pivoting", &source));
+  return std::unique_ptr<rollout::Task>(
+      new PivotingTask(options.name, tree, source, std::move(contexts)));
 }
 
 }  // namespace
@@ -71,6 +130,7 @@ StatusOr<std::string> BuiltinTree(const std::string& name) {
 void RegisterSimTasks(rollout::TaskRegistry& registry) {
   registry.Register("obstacle2d", MakeObstacle2d);
   registry.Register("obstacle2d-forbidden", MakeObstacle2d);
+  registry.Register("pivoting-sim", MakePivoting);
 }
 
 const rollout::TaskRegistry& SimTasks() {

@@ -3,8 +3,10 @@
 //   obstacle2d            K parameterized MoveRelative ANs (K = 3 default, 3..6), Bullet world,
 //                         plus the flat-SAC environment (§2.2)
 //   obstacle2d-forbidden  the same with a forbidden band above the obstacle, K = 3..6
+//   pivoting-sim          SPEC.md §2.4 in Bullet dynamics (pivoting_world.h), K = 3; contexts are
+//                         the 16 boxes (training sets pi_i, pi_es, pi_el: TaskOptions::training_set)
 //
-// The trees come from deploy/trees/<task>_k<K>.xml, compiled into the binary;
+// The trees come from deploy/trees/<task>_k<K>.xml (pivoting: pivoting.xml), compiled into the binary;
 // TaskOptions::tree_file (or tree_text) loads another tree instead (it must use the task's node
 // IDs).
 //

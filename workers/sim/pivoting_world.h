@@ -1,0 +1,98 @@
+// PivotingWorld: one pivoting-sim episode (SPEC.md §2.4) — the Bullet scene with its
+// impedance-controlled finger behind a SafeRobot, the measured context x_1, the box's tilt, the
+// rewards of the finished motions and how the episode ended. The BT nodes of pivoting_nodes.h act
+// on it.
+//
+// Time: a tree tick is kTickMicros (10 ms) of simulated time, i.e. 10 control steps of 1 ms; after
+// every control step the safety limits are checked on the fresh state (so a force spike is caught
+// at 1 kHz) and the box's tilt is tracked for the box-dropped condition.
+//
+// Reset(c) takes c = [L], a dataset box (tasks::pivoting::BoxIndex); context() is [x_1], known
+// once ContactDetected() was called (NaN before).
+// A world is reused across episodes; each Reset rebuilds the Bullet scene. Thread safety: none.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/common/clock.h"
+#include "core/tasks/pivoting_rules.h"
+#include "workers/robot/safe_robot.h"
+#include "workers/rollout/episode_world.h"
+#include "workers/sim/pivoting_scene.h"
+
+namespace btrl::sim {
+
+struct PivotingOptions {
+  PivotingPhysics physics;
+  robot::SafetyLimits limits;
+  double speed = 0.05;   // the motions' way-point speed [m/s]
+  int settle_ticks = 20; // ticks a motion waits at its target before it succeeds
+};
+
+class PivotingWorld final : public rollout::EpisodeWorld {
+ public:
+  static constexpr int64_t kTickMicros = 10000;
+  static constexpr int kStepsPerTick = 10;
+
+  explicit PivotingWorld(PivotingOptions options = {});
+
+  // c = [L] of a dataset box; anything else is an error naming it and changes nothing.
+  Status Reset(const tasks::Context& c) override;
+
+  // The robot the nodes command: the finger behind the safety limits.
+  robot::SafeRobot& robot() { return safe_; }
+  const PivotingOptions& options() const { return options_; }
+  const PivotingScene& scene() const { return scene_; }
+  // Fixes c = [x_1] at the finger's current x the first time it is called.
+  void ContactDetected();
+  // A motion ended (completed or halted): accrues MotionReward(end x, commanded length).
+  void MotionFinished(robot::Vec2 from, robot::Vec2 goal);
+  // Ground truth from the simulator (a robot needs its own detector).
+  bool box_dropped() const;
+  double box_tilt() const { return scene_.box_tilt(); }
+  double max_box_tilt() const { return max_tilt_; }
+  // Set by the node that failed, so Finish() names the cause.
+  void MarkFailure(tasks::Outcome why, std::string reason);
+
+  // EpisodeWorld.
+  const tasks::Context& context() const override { return context_; }
+  bool context_known() const override { return context_known_; }
+  int state_dim() const override { return 2; }
+  void State(std::span<float> x) const override;
+  std::vector<std::string> StateNames() const override { return {"x", "z"}; }
+  void RecordTrace(bool on) override { record_trace_ = on; }
+  // Per tick: t [s], x, z, goal_x, goal_z, fx, fz, tilt [deg].
+  rollout::TraceTable Trace() const override { return trace_; }
+  double TakeReward() override;
+  double episode_return() const override { return episode_return_; }
+  void AfterTick() override;
+  void Finish(bt::NodeStatus root) override;
+  tasks::Outcome outcome() const override { return outcome_; }
+  std::string outcome_reason() const override { return reason_; }
+  const Clock& clock() const override { return clock_; }
+  int steps() const override { return steps_; }  // control steps (1 ms)
+
+  // The finger's last measured position (unchecked by the safety limits).
+  robot::Vec2 finger() const;
+
+ private:
+  void AddReward(double r);
+
+  PivotingOptions options_;
+  PivotingScene scene_;
+  ManualClock clock_;
+  robot::SafeRobot safe_;
+  tasks::Context context_{0.0};
+  bool context_known_ = false;
+  double max_tilt_ = 0;
+  int steps_ = 0;
+  double pending_reward_ = 0, episode_return_ = 0;
+  tasks::Outcome failure_ = tasks::Outcome::kRunning;
+  tasks::Outcome outcome_ = tasks::Outcome::kRunning;
+  std::string reason_;
+  bool record_trace_ = false;
+  rollout::TraceTable trace_;
+};
+
+}  // namespace btrl::sim
