@@ -177,7 +177,9 @@ int TrainCommand(const std::vector<std::string>& args) {
   int64_t run_id = 0;
   bool resume = false;
   Flags f("train");
-  f.String("task", &o.task.name, "task: obstacle2d | obstacle2d-forbidden");
+  f.String("task", &o.task.name, "task: obstacle2d | obstacle2d-forbidden | pivoting-sim");
+  f.String("training-set", &o.task.training_set,
+           "pivoting-sim: the named box set to train on (pi_i, pi_es, pi_el; default pi_i)");
   f.String("method", &method, "bt-sac (step-based, the paper's) | bt-sac-episode | sac (flat)");
   f.Int("contexts", &o.num_contexts, "number of training contexts (Latin hypercube)");
   f.String("context-order", &context_order, "uniform (each episode draws its context) | cycle (in turn)");
@@ -224,6 +226,9 @@ int TrainCommand(const std::vector<std::string>& args) {
     return Fail("train", "--resume, --run and --checkpoint-every need --db", 2);
   }
   if (run_id != 0 && !resume) return Fail("train", "--run needs --resume", 2);
+  if (!db.empty() && !o.task.training_set.empty()) {
+    return Fail("train", "--training-set is not recorded in a results database yet; run without --db", 2);
+  }
   if (checkpoint_every < 1) return Fail("train", "--checkpoint-every must be >= 1", 2);
 
   // With --db the trainer lives in a RecordedRun (restored from its checkpoint when resuming).
