@@ -5,6 +5,7 @@
 //
 // --trace prints the per-tick trace of one episode instead (CSV), for tuning by hand.
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -58,11 +59,14 @@ int Main(int argc, char** argv) {
     (void)scene.Command({.goal = {tasks::pivoting::kWallX - box + 0.01, tasks::pivoting::kStartZ}});
     const int steps = 20000;
     const auto t0 = std::chrono::steady_clock::now();
+    const std::clock_t c0 = std::clock();
     for (int k = 0; k < steps; ++k) scene.Step();
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     const double sim = steps * scene.physics().dt;
-    std::printf("scene: %d control steps (%.1f s simulated) in %.3f s wall: %.1f us/step, "
-                "real-time factor %.1f\n", steps, sim, wall, wall / steps * 1e6, sim / wall);
+    std::printf("scene: %d control steps (%.1f s simulated) in %.3f s wall, %.3f s CPU: %.1f us/step "
+                "(CPU), real-time factor %.1f (wall) %.1f (CPU)\n",
+                steps, sim, wall, cpu, cpu / steps * 1e6, sim / wall, sim / cpu);
   }
 
   // 2. Whole episodes through the tree.
@@ -76,6 +80,7 @@ int Main(int argc, char** argv) {
   world->RecordTrace(trace);
   if (trace) episodes = 1;
   double wall_total = 0, sim_total = 0;
+  const std::clock_t c0 = std::clock();
   int successes = 0;
   for (int e = 0; e < episodes; ++e) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -117,9 +122,11 @@ int Main(int argc, char** argv) {
     }
     return 0;
   }
-  std::printf("episodes: %d in %.3f s wall, %.1f ms per episode, %.2f s simulated each, real-time "
-              "factor %.1f, %d successes\n", episodes, wall_total, wall_total / episodes * 1e3,
-              sim_total / episodes, sim_total / wall_total, successes);
+  const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+  std::printf("episodes: %d in %.3f s wall, %.3f s CPU: %.1f ms wall, %.1f ms CPU per episode, "
+              "%.2f s simulated each, real-time factor %.1f (wall) %.1f (CPU), %d successes\n",
+              episodes, wall_total, cpu, wall_total / episodes * 1e3, cpu / episodes * 1e3,
+              sim_total / episodes, sim_total / wall_total, sim_total / cpu, successes);
   return 0;
 }
 
