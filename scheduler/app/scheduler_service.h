@@ -30,7 +30,7 @@ struct SchedulerOptions {
   double worker_timeout_s = 2.0;  // a worker silent this long is gone
   double learner_timeout_s = 3.0;
   int max_item_failures = 5;      // an episode failing this often fails its run
-  int runs_per_slot = 2;          // runs placed per learner slot: while one run's worker simulates,
+  int runs_per_slot = 1;          // runs placed per learner slot: with 2, while one run's worker simulates,
                                   // its slot trains another (lag 0 keeps each run sequential)
 };
 

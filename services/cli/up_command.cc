@@ -76,7 +76,7 @@ Status EnsureIdentity(const std::string& dir, const std::string& name, pki::Role
 
 int UpCommand(const std::vector<std::string>& args) {
   std::string db = "btrl.db", log_dir;
-  int slots = 0, workers = 0, runs_per_slot = 2;
+  int slots = 0, workers = 0, runs_per_slot = 1;
   dds::DdsOptions d;
   Flags f("up");
   f.String("db", &db, "the results database");
