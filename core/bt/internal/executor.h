@@ -132,7 +132,8 @@ class Executor {
     if (status_observer_ != nullptr && n.status != s) [[unlikely]] ReportStatus(n, s);
     n.status = s;
   }
-  void ReportStatus(const RtNode& n, NodeStatus s);
+  // Out of line and cold: the tick path only pays the test in SetStatus.
+  [[gnu::cold, gnu::noinline]] void ReportStatus(const RtNode& n, NodeStatus s);
   void RecordError(Status s);
   void Fail(Status s);  // fatal: the tick stops
   std::string Describe(int32_t i) const;
