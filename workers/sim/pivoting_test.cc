@@ -98,20 +98,35 @@ TEST(PivotingTest, ABoxThatIsNotInTheDatasetIsRefused) {
   EXPECT_EQ(world.Reset({0.30}).code(), StatusCode::kOutOfRange);
 }
 
-// Always the same action; records nothing.
-class ConstantPolicy final : public rollout::Policy {
+// The k-th call gets the k-th action; records the observations.
+class ScriptedPolicy final : public rollout::Policy {
  public:
-  explicit ConstantPolicy(std::vector<float> a) : a_(std::move(a)) {}
+  explicit ScriptedPolicy(std::vector<std::vector<float>> a) : a_(std::move(a)) {}
   Status Act(std::span<const float> obs, std::span<float> action) override {
+    const std::vector<float>& a = a_[observations.size()];
     observations.emplace_back(obs.begin(), obs.end());
-    for (size_t i = 0; i < action.size(); ++i) action[i] = a_[i];
+    for (size_t i = 0; i < action.size(); ++i) action[i] = a[i];
     return Status::Ok();
   }
   std::vector<std::vector<float>> observations;
 
  private:
-  std::vector<float> a_;
+  std::vector<std::vector<float>> a_;
 };
+
+// kHandTheta as policy actions in [-1, 1], AN by AN, on the tree's bounds.
+std::vector<std::vector<float>> HandActions(const bt::ParameterSpace& space) {
+  std::vector<std::vector<float>> out;
+  int k = 0;
+  for (const bt::ParameterizedAction& an : space.actions()) {
+    std::vector<float> a(2, 0.0f);
+    for (size_t j = 0; j < an.components.size(); ++j, ++k) {
+      a[j] = static_cast<float>(rollout::Scale(kHandTheta[k], an.components[j].lo, an.components[j].hi));
+    }
+    out.push_back(a);
+  }
+  return out;
+}
 
 TEST(PivotingTest, BtSacObservesTheMeasuredContextAndItsRewardsAddUpToTheReturn) {
   auto task = MakeTask({.name = "pivoting-sim"});
@@ -130,9 +145,10 @@ TEST(PivotingTest, BtSacObservesTheMeasuredContextAndItsRewardsAddUpToTheReturn)
     }
     std::vector<rollout::Transition> got;
   } sink;
-  ConstantPolicy policy({0.0f, 0.0f});
+  ScriptedPolicy policy(HandActions((*task)->tree().parameter_space()));
   auto r = (*actor)->Run({kMidBox}, policy, &sink);
   ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_EQ(r->outcome, tasks::Outcome::kSuccess) << r->reason;
   ASSERT_EQ(sink.got.size(), 3u);
   double sum = 0;
   for (const auto& t : sink.got) sum += t.reward;
