@@ -7,8 +7,8 @@
 // Prints one line per mode: samples/s, transitions/s and MB/s at the reader, and fails if a
 // mode delivers nothing or loses samples.
 //
-// usage: dds_security_bench [--samples N] [--reps R]   (default 20000 samples per run, 1 run per
-// mode; with R > 1 the modes alternate R times)
+// usage: dds_security_bench [--samples N] [--reps R] [--udp]   (default 20000 samples per run, 1
+// run per mode; with R > 1 the modes alternate R times; --udp: UDP on loopback, no shared memory)
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -35,6 +35,7 @@ using testing::SecurePeer;
 constexpr int kDomain = 231;
 constexpr int kBatch = 64;
 constexpr int64_t kWindow = 256;  // samples in flight before the writer waits for acknowledgements
+bool g_udp_only = false;          // --udp: UDPv4 on 127.0.0.1 only, as between hosts (no shared memory)
 
 std::optional<eprosima::fastrtps::rtps::PropertyPolicy> Security(const std::string& dir, const std::string& name) {
   if (dir.empty()) return std::nullopt;
@@ -65,7 +66,7 @@ msg::TransitionBatch Batch(uint64_t seq) {
 // after a 60 s limit).
 int Learner(const std::string& dir, int64_t n, int fd) {
   if (!testing::InitFastDds()) return 3;
-  auto peer = SecurePeer::Create(kDomain, "bench learner", Security(dir, "learner"));
+  auto peer = SecurePeer::Create(kDomain, "bench learner", Security(dir, "learner"), g_udp_only);
   if (!peer) return 4;
   auto* got = peer->Reader<msg::TransitionBatchPubSubType>(topics::kTransitions, "stream");
   if (got == nullptr) return 5;
@@ -115,7 +116,7 @@ bool RunMode(const char* label, const std::string& dir, int64_t n, Child c) {
     std::fprintf(stderr, "%s: the learner process did not start\n", label);
     return false;
   }
-  auto peer = SecurePeer::Create(kDomain, "bench worker", Security(dir, "worker"));
+  auto peer = SecurePeer::Create(kDomain, "bench worker", Security(dir, "worker"), g_udp_only);
   auto* w = peer ? peer->Writer<msg::TransitionBatchPubSubType>(topics::kTransitions, "stream") : nullptr;
   if (w == nullptr) {
     std::fprintf(stderr, "%s: cannot create the worker's writer\n", label);
@@ -172,10 +173,12 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--samples") == 0 && i + 1 < argc) {
       n = std::atoll(argv[++i]);
+    } else if (std::strcmp(argv[i], "--udp") == 0) {
+      btrl::g_udp_only = true;
     } else if (std::strcmp(argv[i], "--reps") == 0 && i + 1 < argc) {
       reps = std::atoi(argv[++i]);
     } else {
-      std::fprintf(stderr, "usage: %s [--samples N] [--reps R]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--samples N] [--reps R] [--udp]\n", argv[0]);
       return 2;
     }
   }
