@@ -43,7 +43,8 @@ TEST_F(DbCommandTest, CheckOfAHealthyDatabaseSaysOkAndExitsZero) {
   Output o = Db({"check", "--db", db_});
   EXPECT_EQ(o.code, 0) << o.out << o.err;
   EXPECT_NE(o.out.find("integrity:      ok\n"), std::string::npos) << o.out;
-  EXPECT_NE(o.out.find("schema version: 1 (this btrl: 1)\n"), std::string::npos) << o.out;
+  const std::string v = std::to_string(storage::kSchemaVersion);
+  EXPECT_NE(o.out.find("schema version: " + v + " (this btrl: " + v + ")\n"), std::string::npos) << o.out;
   EXPECT_NE(o.out.find("episodes 20"), std::string::npos) << o.out;
   EXPECT_NE(o.out.find("checkpoints:    1 verified\n"), std::string::npos) << o.out;
   EXPECT_NE(o.out.find("status:         ok\n"), std::string::npos) << o.out;
@@ -61,12 +62,15 @@ TEST_F(DbCommandTest, CheckOfANonDatabaseOrANewerVersionExitsOne) {
 
   sqlite3* h = nullptr;
   ASSERT_EQ(sqlite3_open(db_.c_str(), &h), SQLITE_OK);
-  ASSERT_EQ(sqlite3_exec(h, "PRAGMA user_version = 3", nullptr, nullptr, nullptr), SQLITE_OK);
+  const std::string newer_version = std::to_string(storage::kSchemaVersion + 1);
+  const std::string current = std::to_string(storage::kSchemaVersion);
+  ASSERT_EQ(sqlite3_exec(h, ("PRAGMA user_version = " + newer_version).c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
   sqlite3_close(h);
   Output newer = Db({"check", "--db", db_});
   EXPECT_EQ(newer.code, 1);
   EXPECT_NE(newer.out.find("integrity:      ok\n"), std::string::npos) << newer.out;
-  EXPECT_NE(newer.out.find("schema version 3 is newer than this btrl (1)"), std::string::npos) << newer.out;
+  EXPECT_NE(newer.out.find("schema version " + newer_version + " is newer than this btrl (" + current + ")"),
+            std::string::npos) << newer.out;
   EXPECT_EQ(Db({"check", "--db", dir_.File("none.db")}).code, 2);
 }
 
@@ -85,16 +89,19 @@ TEST_F(DbCommandTest, BackupWritesAConsistentCopyThatChecksOk) {
 TEST_F(DbCommandTest, MigrateSaysWhenThereIsNothingToDoAndRefusesNewerVersionsUntouched) {
   Output o = Db({"migrate", "--db", db_});
   ASSERT_EQ(o.code, 0) << o.err;
-  EXPECT_EQ(o.out, db_ + ": schema version 1 is current; nothing to migrate\n");
+  const std::string current = std::to_string(storage::kSchemaVersion);
+  const std::string newer_version = std::to_string(storage::kSchemaVersion + 1);
+  EXPECT_EQ(o.out, db_ + ": schema version " + current + " is current; nothing to migrate\n");
   sqlite3* h = nullptr;
   ASSERT_EQ(sqlite3_open(db_.c_str(), &h), SQLITE_OK);
-  ASSERT_EQ(sqlite3_exec(h, "PRAGMA user_version = 2", nullptr, nullptr, nullptr), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(h, ("PRAGMA user_version = " + newer_version).c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
   sqlite3_close(h);
   const std::string before = ReadFileBytes(db_);
   Output newer = Db({"migrate", "--db", db_});
   EXPECT_EQ(newer.code, 1);
   EXPECT_EQ(newer.err, "btrl db migrate: error: " + db_ +
-                           ": schema version 2 is newer than this btrl (1); use a newer btrl\n");
+                           ": schema version " + newer_version + " is newer than this btrl (" + current +
+                           "); use a newer btrl\n");
   EXPECT_EQ(ReadFileBytes(db_), before);
   EXPECT_EQ(Db({"migrate", "--db", dir_.File("missing.db")}).code, 2);
   EXPECT_FALSE(std::filesystem::exists(dir_.File("missing.db")));
@@ -110,7 +117,8 @@ TEST_F(DbCommandTest, MigrateOfAnOlderDatabaseTakesABackupAndSaysWhere) {
   sqlite3_close(h);
   Output o = Db({"migrate", "--db", old});
   ASSERT_EQ(o.code, 0) << o.err;
-  EXPECT_EQ(o.out, old + ": migrated schema version 0 -> 1 (backup: " + old + ".v0.bak)\n");
+  EXPECT_EQ(o.out, old + ": migrated schema version 0 -> " + std::to_string(storage::kSchemaVersion) + " (backup: " + old +
+                       ".v0.bak)\n");
   EXPECT_TRUE(std::filesystem::exists(old + ".v0.bak"));
   EXPECT_EQ(Db({"check", "--db", old}).code, 0);
 }

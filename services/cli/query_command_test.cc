@@ -6,6 +6,7 @@
 
 #include "services/cli/commands.h"
 #include "storage/result_store.h"
+#include "storage/schema.h"
 #include "storage/testing/capture.h"
 #include "storage/testing/temp_dir.h"
 
@@ -135,12 +136,14 @@ TEST_F(QueryCommandTest, MissingDatabaseIsNotCreated) {
 TEST_F(QueryCommandTest, NewerSchemaVersionIsRefusedWithWhatToDoAndLeftUntouched) {
   sqlite3* h = nullptr;
   ASSERT_EQ(sqlite3_open(db_.c_str(), &h), SQLITE_OK);
-  ASSERT_EQ(sqlite3_exec(h, "PRAGMA user_version = 2", nullptr, nullptr, nullptr), SQLITE_OK);
+  const std::string newer = std::to_string(storage::kSchemaVersion + 1);
+  ASSERT_EQ(sqlite3_exec(h, ("PRAGMA user_version = " + newer).c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
   sqlite3_close(h);
   const std::string before = ReadFileBytes(db_);
   Output o = Invoke(QueryCommand, {"runs", "--db", db_});
   EXPECT_EQ(o.code, 1);
-  EXPECT_EQ(o.err, "btrl query: error: " + db_ + ": schema version 2 is newer than this btrl (1); use a newer btrl\n");
+  EXPECT_EQ(o.err, "btrl query: error: " + db_ + ": schema version " + newer + " is newer than this btrl (" +
+                       std::to_string(storage::kSchemaVersion) + "); use a newer btrl\n");
   EXPECT_EQ(Invoke(SqlCommand, {"--db", db_, "SELECT 1"}).code, 1);
   EXPECT_EQ(ReadFileBytes(db_), before);
 }
