@@ -13,7 +13,7 @@ EPISODES="${2:-200}"
 B="$BUILD/services/cli/btrl"
 T=$(mktemp -d)
 UP=""
-cleanup() { pkill -TERM -f "btrl up --domain $DOMAIN " 2>/dev/null; [ -n "$UP" ] && wait "$UP" 2>/dev/null; rm -rf "$T"; }
+cleanup() { pkill -TERM -f "btrl up --domain $DOMAIN " 2>/dev/null; [ -n "$UP" ] && wait "$UP" 2>/dev/null; rm -rf "$T"; return 0; }
 trap cleanup EXIT
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
 DOMAIN=$((60 + $$ % 10))
