@@ -378,7 +378,13 @@ TEST(XmlFuzzTest, MutatedTreesLoadOrFailWithAMessageAndNeverCrash) {
   for (size_t k = 0; k < top.size() && k < 25; ++k) {
     std::printf("  %8d  %s\n", top[k].first, top[k].second.c_str());
   }
-  EXPECT_GT(done, 0u);
+  // The mutations must reach both sides of the loader: trees that load and tick (about 15% of
+  // inputs in a clean run), and refusals of several distinct kinds (a fuzzer stuck on one parse
+  // error, or one that never breaks a tree, tests nothing).
+  EXPECT_GT(done, 1000u) << "too few inputs in the time budget to mean anything";
+  EXPECT_GT(loaded, done / 50) << "under 2% of the mutated trees loaded";
+  EXPECT_GE(ticked * 10, loaded * 9) << "over 10% of the trees that loaded failed to instantiate";
+  EXPECT_GE(kinds.size(), 3u) << "fewer than 3 distinct kinds of refusal";
 }
 
 }  // namespace
