@@ -18,7 +18,6 @@
 #include "core/common/logging.h"
 #include "services/cli/commands.h"
 #include "services/cli/service_flags.h"
-#include "services/common/dds_security.h"
 #include "services/common/process.h"
 #include "services/pki/pki_directory.h"
 
@@ -101,7 +100,7 @@ int UpCommand(const std::vector<std::string>& args) {
                                              d.participant_profile};
   // With DDS-Security each child runs as its own identity of the sweep's PKI, issued here with
   // its role's permissions when the directory lacks it.
-  if (d.security_dir.empty() && std::getenv(dds::kSecurityDirEnv) != nullptr) d.security_dir = std::getenv(dds::kSecurityDirEnv);
+  d = dds::WithSecurityFromEnvironment(d);
   auto with_dds = [&](std::vector<std::string> a, const std::string& identity) {
     a.insert(a.end(), dds_args.begin(), dds_args.end());
     if (!d.profiles_file.empty()) {

@@ -52,7 +52,18 @@ int DomainFromEnvironment() {
   return static_cast<int>(v);
 }
 
-StatusOr<std::unique_ptr<Participant>> Participant::Create(const DdsOptions& options) {
+DdsOptions WithSecurityFromEnvironment(DdsOptions o) {
+  auto fill = [](std::string* field, const char* var) {
+    const char* v = std::getenv(var);
+    if (field->empty() && v != nullptr) *field = v;
+  };
+  fill(&o.security_dir, kSecurityDirEnv);
+  fill(&o.security_identity, kSecurityIdentityEnv);
+  return o;
+}
+
+StatusOr<std::unique_ptr<Participant>> Participant::Create(const DdsOptions& given) {
+  const DdsOptions options = WithSecurityFromEnvironment(given);
   if (options.domain_id < 0 || options.domain_id > 232) {
     return InvalidArgumentError("DDS domain id must be in 0..232, got " + std::to_string(options.domain_id));
   }
@@ -65,12 +76,8 @@ StatusOr<std::unique_ptr<Participant>> Participant::Create(const DdsOptions& opt
                                 "' (deploy/dds/btrl_profiles.xml has btrl_local and btrl_net)");
   }
   qos.name(options.name);
-  auto from_env = [](const std::string& given, const char* var) {
-    const char* v = std::getenv(var);
-    return !given.empty() ? given : v != nullptr ? std::string(v) : std::string();
-  };
-  const std::string security_dir = from_env(options.security_dir, kSecurityDirEnv);
-  const std::string identity = from_env(options.security_identity, kSecurityIdentityEnv);
+  const std::string& security_dir = options.security_dir;
+  const std::string& identity = options.security_identity;
   if (!security_dir.empty()) {
     if (identity.empty()) {
       return InvalidArgumentError("DDS-Security is on (" + security_dir + ") but no identity is named: set $" +
@@ -129,7 +136,7 @@ StatusOr<eprosima::fastdds::dds::DataWriter*> Participant::CreateWriter(eprosima
                                                                          const std::string& profile) {
   auto* w = publisher_->create_datawriter_with_profile(topic, profile);
   if (w == nullptr) {
-    const bool secure = std::getenv(kSecurityDirEnv) != nullptr || !options_.security_dir.empty();
+    const bool secure = !options_.security_dir.empty();
     return (secure ? FailedPreconditionError : InvalidArgumentError)(
         "cannot create a DDS writer on " + topic->get_name() + " with profile '" + profile + "'" +
         (secure ? " (with DDS-Security on, this identity's permissions may not grant the topic)" : ""));
@@ -142,7 +149,7 @@ Status Participant::CreateReader(eprosima::fastdds::dds::Topic* topic, const std
                                  eprosima::fastdds::dds::DataReaderListener* listener) {
   auto* r = subscriber_->create_datareader_with_profile(topic, profile, listener);
   if (r == nullptr) {
-    const bool secure = std::getenv(kSecurityDirEnv) != nullptr || !options_.security_dir.empty();
+    const bool secure = !options_.security_dir.empty();
     return (secure ? FailedPreconditionError : InvalidArgumentError)(
         "cannot create a DDS reader on " + topic->get_name() + " with profile '" + profile + "'" +
         (secure ? " (with DDS-Security on, this identity's permissions may not grant the topic)" : ""));

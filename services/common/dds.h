@@ -51,6 +51,10 @@ struct DdsOptions {
 // The domain id from $BTRL_DDS_DOMAIN, or kDefaultDomain.
 int DomainFromEnvironment();
 
+// `o` with an empty security_dir / security_identity taken from $BTRL_DDS_SECURITY /
+// $BTRL_DDS_IDENTITY: the one place the environment is read for security.
+DdsOptions WithSecurityFromEnvironment(DdsOptions o);
+
 template <typename T>
 class Writer {
  public:
