@@ -16,14 +16,15 @@ UP=""
 cleanup() { pkill -TERM -f "btrl up --domain $DOMAIN " 2>/dev/null; [ -n "$UP" ] && wait "$UP" 2>/dev/null; rm -rf "$T"; return 0; }
 trap cleanup EXIT
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
-DOMAIN=$((60 + $$ % 10))
+DOMAIN=$((40 + $$ % 10))  # 40..49: no test uses them
 now() { date +%s.%N; }
 echo "machine.load_average  $(cut -d' ' -f1-3 /proc/loadavg) (start)"
 
 # 1. Learner gradient steps/s.
 bench=$("$B" bench --sections sac | sed -n 's/^sac.explicit_gradients *\([0-9.]*\).*/\1/p')
 echo "bench.sac_explicit_steps_per_s  $bench"
-for lag in 0 1; do
+for setup in "0 1" "0 2" "1 2"; do
+  read -r lag window <<<"$setup"
   cat >"$T/one.pbtxt" <<CFG
 name: "bench-learner-lag$lag"
 task: "obstacle2d"
@@ -34,13 +35,14 @@ episodes: $((EPISODES * 3))
 max_policy_lag: $lag
 evaluation { eval_every: 0 }
 CFG
-  "$B" up --domain "$DOMAIN" --db "$T/learner$lag.db" --slots 1 --workers 1 >"$T/up.log" 2>&1 &
+  "$B" up --domain "$DOMAIN" --db "$T/learner$lag$window.db" --slots 1 --train-window "$window" --workers "$window" \
+      >"$T/up.log" 2>&1 &
   UP=$!
   "$B" sweep launch "$T/one.pbtxt" --domain "$DOMAIN" >/dev/null
   samples=()
   while :; do
     sleep 1
-    line=$(python3 - "$T/learner$lag.db.status.json" <<'PY' 2>/dev/null || true
+    line=$(python3 - "$T/learner$lag$window.db.status.json" <<'PY' 2>/dev/null || true
 import json, sys
 s = json.load(open(sys.argv[1]))
 sw = s["sweeps"][0] if s["sweeps"] else None
@@ -56,7 +58,7 @@ PY
   done
   kill -TERM "$UP"; wait "$UP" 2>/dev/null || true; UP=""
   med=$(printf '%s\n' "${samples[@]}" | sort -g | awk '{a[NR]=$1} END {print (NR ? a[int((NR+1)/2)] : 0)}')
-  echo "service.learner_steps_per_s lag $lag  median $med over ${#samples[@]} samples  ($(awk -v a="$med" -v b="$bench" 'BEGIN {printf "%.0f%%", 100 * a / b}') of btrl bench)"
+  echo "service.learner_steps_per_s lag $lag train_window $window workers $window  median $med over ${#samples[@]} samples  ($(awk -v a="$med" -v b="$bench" 'BEGIN {printf "%.0f%%", 100 * a / b}') of btrl bench)"
 done
 
 # 2. Sweep scaling: 10 runs, in process one after another, then on 2 slots.
@@ -83,10 +85,11 @@ for n in 1 5 10 20 30; do
   done
 done
 echo "inprocess.sum  wall $sum s (half: $(awk -v a="$sum" 'BEGIN {print a / 2}') s)  cpu $cpu_sum s"
-for setup in "1 3" "2 5"; do
-  read -r rps workers <<<"$setup"
+for setup in "1 1 3" "1 2 5" "2 2 9"; do
+  read -r rps window workers <<<"$setup"
   # `time` around `btrl up` counts every child it reaps: scheduler, learner, workers.
-  ( time "$B" up --domain "$DOMAIN" --db "$T/ten$rps.db" --slots 2 --runs-per-slot "$rps" --workers "$workers" \
+  ( time "$B" up --domain "$DOMAIN" --db "$T/ten$rps$window.db" --slots 2 --runs-per-slot "$rps" \
+      --train-window "$window" --workers "$workers" \
       >"$T/up.log" 2>&1 ) 2>"$T/upcpu" &
   UP=$!
   sleep 1
@@ -97,6 +100,6 @@ for setup in "1 3" "2 5"; do
   wait "$UP" 2>/dev/null || true; UP=""
   read -r _ u sy <"$T/upcpu"
   cpu=$(awk -v a="$u" -v b="$sy" 'BEGIN {print a + b}')
-  echo "service.sweep slots=2 runs_per_slot=$rps workers=$workers  wall $t s  ($(awk -v a="$t" -v b="$sum" 'BEGIN {printf "%.3f", a / (b / 2)}') x half the in-process sum; goal <= 1.1)  cpu $cpu s ($(awk -v a="$cpu" -v b="$cpu_sum" 'BEGIN {printf "%+.1f%%", 100 * (a / b - 1)}') vs in process)"
+  echo "service.sweep slots=2 runs_per_slot=$rps train_window=$window workers=$workers  wall $t s  ($(awk -v a="$t" -v b="$sum" 'BEGIN {printf "%.3f", a / (b / 2)}') x half the in-process sum; goal <= 1.1)  cpu $cpu s ($(awk -v a="$cpu" -v b="$cpu_sum" 'BEGIN {printf "%+.1f%%", 100 * (a / b - 1)}') vs in process)"
 done
 echo "machine.load_average  $(cut -d' ' -f1-3 /proc/loadavg) (end)"

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -132,6 +133,7 @@ class SchedulerService::Impl {
   void Place(double now);
   Status SendPlacement(RunState& r);
   void Assign(double now);
+  void CancelAheadOfLost();
   void CancelLease(uint64_t lease_id, bool send);
   void CommitReady();
   Status CommitOne(RunState& r, Commit c);
@@ -165,6 +167,7 @@ class SchedulerService::Impl {
   std::map<std::pair<std::string, uint64_t>, msg::SweepReply> replies_;
   std::set<uint64_t> banned_;  // worker incarnations refused for claiming a taken id
   double last_status_ = 0, last_maintenance_ = 0;
+  bool place_due_ = false;  // a slot came free: place before the next maintenance period
 };
 
 SchedulerService::SchedulerService(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -177,6 +180,10 @@ StatusOr<std::unique_ptr<SchedulerService>> SchedulerService::Create(const Sched
   if (o.status_file.empty()) o.status_file = o.db + ".status.json";
   if (o.runs_per_slot < 1 || o.runs_per_slot > 16) {
     return InvalidArgumentError("runs per slot must be in 1..16, got " + std::to_string(o.runs_per_slot));
+  }
+  if (o.train_window < 1 || o.train_window > 2) {
+    // The learner keeps the actions of the two newest training episodes for re-runs of a lost one.
+    return InvalidArgumentError("the training window must be 1 or 2, got " + std::to_string(o.train_window));
   }
   auto impl = std::make_unique<Impl>(o);
   BTRL_RETURN_IF_ERROR(impl->Init());
@@ -241,7 +248,8 @@ Status SchedulerService::Impl::ResumeProgress(RunState& r) {
     for (const auto& p : c.curve()) curve.push_back({p.episode(), p.mean_return(), p.collisions(), p.successes()});
   }
   BTRL_RETURN_IF_ERROR(store_->DiscardAfter(r.id, static_cast<int>(committed)));
-  RunShape shape{r.options.episodes, r.options.eval_every, r.options.num_contexts, r.options.num_validation};
+  RunShape shape{r.options.episodes, r.options.eval_every, r.options.num_contexts, r.options.num_validation,
+                 options_.train_window};
   r.progress = std::make_unique<RunProgress>(shape, committed, std::move(curve));
   r.chunks.clear();
   return Status::Ok();
@@ -458,6 +466,7 @@ void SchedulerService::Impl::Handle(const msg::EpisodeSummary& s) {
     t.worker = s.worker_id().to_string();
     t.wall_ms = s.wall_ms();
     if (!r.progress->CompleteTrain(t)) ++rejected_summaries_;
+    if (r.progress->train_done() == r.options.episodes) place_due_ = true;  // its slot is free for the next run
   } else {
     EvalResult e{s.context_index(), s.episode_return(), s.outcome().to_string(), s.steps()};
     if (!r.progress->CompleteEval(lease.item, e)) ++rejected_summaries_;
@@ -625,8 +634,13 @@ void SchedulerService::Impl::Place(double now) {
   if (pending.empty()) return;
   std::vector<LearnerSlots> slots;
   for (const auto& [id, l] : learners_) {
+    // A run whose training is over only waits for its evaluations (inference, no gradient
+    // steps): its slot takes the next run meanwhile.
     int hosted = 0;
-    for (const auto& [rid, r] : runs_) hosted += r.phase == RunState::kPlaced && r.learner == id;
+    for (const auto& [rid, r] : runs_) {
+      hosted += r.phase == RunState::kPlaced && r.learner == id && r.progress != nullptr &&
+                r.progress->train_done() < r.options.episodes;
+    }
     slots.push_back({id, l.slots * options_.runs_per_slot, hosted});
   }
   for (const auto& [run_id, learner] : PlaceRuns(pending, slots)) {
@@ -638,7 +652,25 @@ void SchedulerService::Impl::Place(double now) {
   }
 }
 
+// A run whose next training episode went back (its worker was lost) while a later one is out: the
+// later lease's worker only waits at the learner for the lost one, so it is cancelled and handed
+// out again in order; otherwise, with every worker waiting, nobody would re-run the lost episode.
+// Safe at any point: the learner replays an episode's served actions to a re-run of it.
+void SchedulerService::Impl::CancelAheadOfLost() {
+  std::vector<uint64_t> cancel;
+  for (const auto& [id, l] : leases_) {
+    if (l.item.kind != WorkKind::kTrain) continue;
+    auto it = runs_.find(l.run);
+    if (it == runs_.end() || it->second.progress == nullptr) continue;
+    const RunProgress& p = *it->second.progress;
+    const std::optional<WorkItem> next = p.NextTrain();
+    if (l.item.episode > p.train_done() && next.has_value() && next->episode == p.train_done()) cancel.push_back(id);
+  }
+  for (uint64_t id : cancel) CancelLease(id, true);
+}
+
 void SchedulerService::Impl::Assign(double now) {
+  if (options_.train_window > 1) CancelAheadOfLost();
   std::vector<RunState*> ready;
   for (auto& [id, r] : runs_) {
     if (r.phase == RunState::kPlaced && r.ready && !sweeps_[r.sweep_id].stopped) ready.push_back(&r);
@@ -646,17 +678,24 @@ void SchedulerService::Impl::Assign(double now) {
   if (ready.empty()) return;
   for (auto& [wid, w] : workers_) {
     if (!w.alive || w.lease != 0) continue;
-    // Evaluation work first (it runs in parallel), then training, round-robin over runs.
+    // Evaluation work first (it runs in parallel), then each run's next training episode, then the
+    // episodes leased ahead (their workers wait at the learner), round-robin over runs.
     RunState* pick = nullptr;
     WorkItem item;
-    for (int pass = 0; pass < 2 && pick == nullptr; ++pass) {
+    for (int pass = 0; pass < 3 && pick == nullptr; ++pass) {
       for (size_t k = 0; k < ready.size() && pick == nullptr; ++k) {
         RunState* r = ready[(rr_ + k) % ready.size()];
-        auto items = r->progress->Ready(1);
-        if (items.empty()) continue;
-        if (pass == 0 && items[0].kind == WorkKind::kTrain) continue;
+        std::optional<WorkItem> next;
+        if (pass == 0) {
+          auto items = r->progress->Ready(1);
+          if (!items.empty() && items[0].kind != WorkKind::kTrain) next = items[0];
+        } else {
+          next = r->progress->NextTrain();
+          if (next.has_value() && (next->episode == r->progress->train_done()) != (pass == 1)) next.reset();
+        }
+        if (!next.has_value()) continue;
         pick = r;
-        item = items[0];
+        item = *next;
       }
     }
     if (pick == nullptr) return;
@@ -897,7 +936,10 @@ Status SchedulerService::Impl::Run(const std::atomic<bool>* stop) {
       CheckLiveness(now);
       Place(now);
       last_maintenance_ = now;
+    } else if (place_due_) {
+      Place(now);
     }
+    place_due_ = false;
     CommitReady();
     Assign(now);
     if (now - last_status_ > 0.5) {

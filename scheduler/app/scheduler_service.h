@@ -1,7 +1,8 @@
 // SchedulerService (`btrl scheduler`): the sweep service's coordinator and the single writer of the
 // results database. It turns launched sweep configs into runs (task x method x n contexts x K x
 // seed), places runs on learner slots, hands each run's episodes to workers on leases (evaluation
-// episodes first, then the run's next training episode), tracks worker and learner heartbeats,
+// episodes first, then each run's next training episode, then the one after it — see
+// `train_window`), tracks worker and learner heartbeats,
 // re-assigns lost leases, re-places the runs of a learner that went away from their last committed
 // checkpoint, and commits episodes, curves, checkpoints and final evaluations.
 //
@@ -32,6 +33,9 @@ struct SchedulerOptions {
   int max_item_failures = 5;      // an episode failing this often fails its run
   int runs_per_slot = 1;          // runs placed per learner slot: with 2, while one run's worker simulates,
                                   // its slot trains another (lag 0 keeps each run sequential)
+  int train_window = 2;           // training episodes of a run out at once: with 2, episode e + 1's worker
+                                  // resets and reaches its first decision while e runs; the learner serves
+                                  // e + 1 only after e has ended, so results do not change
 };
 
 class SchedulerService {

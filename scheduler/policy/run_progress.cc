@@ -15,6 +15,7 @@ void RunProgress::RewindToCommitted() {
   train_done_ = committed_;
   curve_.resize(committed_curve_);
   uncommitted_.clear();
+  ahead_.clear();
   curve_partial_.clear();
   validation_.clear();
   out_.clear();
@@ -28,6 +29,7 @@ size_t RunProgress::ApproxBytes() const {
   auto str = [](const std::string& s) { return s.capacity() > 15 ? s.capacity() + 1 : 0; };
   size_t n = sizeof(*this) + curve_.capacity() * sizeof(CurveResult) + uncommitted_.capacity() * sizeof(TrainResult);
   for (const TrainResult& r : uncommitted_) n += str(r.outcome) + str(r.worker);
+  for (const auto& [e, r] : ahead_) n += kNode + sizeof(e) + sizeof(r) + str(r.outcome) + str(r.worker);
   for (const auto& [v, m] : curve_partial_) n += kNode + sizeof(v) + sizeof(m) + m.size() * (kNode + sizeof(int) + sizeof(EvalResult));
   n += validation_.size() * (kNode + sizeof(int) + sizeof(EvalResult));
   n += out_.size() * (kNode + sizeof(WorkItem));
@@ -58,17 +60,32 @@ std::vector<WorkItem> RunProgress::Ready(size_t max) const {
       if (!validation_.contains(c)) add({WorkKind::kEvalValidation, shape_.episodes, c});
     }
   } else {
-    add({WorkKind::kTrain, train_done_, 0});
+    const int64_t end = std::min<int64_t>(shape_.episodes, train_done_ + std::max(1, shape_.train_window));
+    for (int64_t e = train_done_; e < end && out.size() < max; ++e) {
+      if (!ahead_.contains(e)) add({WorkKind::kTrain, e, 0});
+    }
   }
   return out;
 }
 
+std::optional<WorkItem> RunProgress::NextTrain() const {
+  const int64_t end = std::min<int64_t>(shape_.episodes, train_done_ + std::max(1, shape_.train_window));
+  for (int64_t e = train_done_; e < end; ++e) {
+    const WorkItem w{WorkKind::kTrain, e, 0};
+    if (!out_.contains(w) && !ahead_.contains(e)) return w;
+  }
+  return std::nullopt;
+}
+
 bool RunProgress::CompleteTrain(const TrainResult& r) {
   const WorkItem w{WorkKind::kTrain, r.episode, 0};
-  if (!out_.contains(w) || r.episode != train_done_) return false;
+  if (!out_.contains(w) || r.episode < train_done_ || ahead_.contains(r.episode)) return false;
   out_.erase(w);
-  uncommitted_.push_back(r);
-  ++train_done_;
+  ahead_[r.episode] = r;
+  for (auto it = ahead_.begin(); it != ahead_.end() && it->first == train_done_; it = ahead_.erase(it)) {
+    uncommitted_.push_back(it->second);
+    ++train_done_;
+  }
   return true;
 }
 

@@ -3,8 +3,11 @@
 // committed with the rows it covers. Pure: no DDS, no SQLite; scheduler/app drives it.
 //
 // Work of a run (SPEC.md §3):
-//   training episode e          in order, one at a time (max_policy_lag 0: episode e needs the
-//                               weights after every transition of e - 1);
+//   training episode e          in order; at most `train_window` out at once. The learner serves
+//                               episode e only after e - 1 has ended there (max_policy_lag 0:
+//                               episode e needs the weights after every transition of e - 1), so
+//                               a window of 2 lets the worker of e + 1 reset its world and reach
+//                               its first decision while e runs, and results stay exact;
 //   curve point v (eval)        one deterministic episode per training context with the policy
 //                               frozen after v training episodes; v = 0, eval_every, 2 eval_every..;
 //   validation (eval at total)  one deterministic episode per validation context after the last.
@@ -87,6 +90,7 @@ struct RunShape {
   int eval_every = 20;      // 0: no learning curve
   int num_training = 1;
   int num_validation = 20;
+  int train_window = 1;     // training episodes out at once (1: the next is leased when one ends)
 };
 
 class RunProgress {
@@ -99,14 +103,17 @@ class RunProgress {
   int64_t train_done() const { return train_done_; }  // training episodes come back
   const std::vector<CurveResult>& curve() const { return curve_; }
 
-  // Work that may start now and is not out: evaluations first (oldest version first), then the next
-  // training episode. At most `max` items.
+  // Work that may start now and is not out: evaluations first (oldest version first), then the
+  // training episodes of the window, in order. At most `max` items.
   std::vector<WorkItem> Ready(size_t max) const;
+  // The first training episode of the window that is not out, if any.
+  std::optional<WorkItem> NextTrain() const;
   void Leased(const WorkItem& w) { out_.insert(w); }
   // A lease was lost (worker gone, episode failed): the item is ready again.
   void Lost(const WorkItem& w) { out_.erase(w); }
 
   // Results; false (and nothing changes) for an item that is not out — a duplicate or stale one.
+  // A training result ahead of an earlier one still out is held until the earlier one is back.
   bool CompleteTrain(const TrainResult& r);
   bool CompleteEval(const WorkItem& w, const EvalResult& r);
   // A checkpoint from the learner; false if it is not newer than the committed one.
@@ -145,6 +152,7 @@ class RunProgress {
   std::vector<CurveResult> curve_;               // complete points, in episode order
   size_t committed_curve_ = 0;                   // leading points of curve_ in the committed checkpoint
   std::vector<TrainResult> uncommitted_;         // training results after committed_
+  std::map<int64_t, TrainResult> ahead_;         // back before an earlier episode of the window
   std::map<int64_t, std::map<int, EvalResult>> curve_partial_;  // version -> context -> result
   std::map<int, EvalResult> validation_;
   std::set<WorkItem> out_;

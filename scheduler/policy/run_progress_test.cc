@@ -73,6 +73,55 @@ TEST(RunProgressTest, ALostLeaseIsHandedOutAgainAndTheRunFinishesAfterValidation
   EXPECT_TRUE(p.Finished());
 }
 
+TEST(RunProgressTest, AWindowOfTwoLeasesTheNextEpisodeEarlyAndKeepsResultsInOrder) {
+  RunShape shape{.episodes = 3, .eval_every = 0, .num_training = 1, .num_validation = 1, .train_window = 2};
+  RunProgress p(shape, 0, {});
+  auto ready = p.Ready(10);
+  ASSERT_EQ(ready.size(), 2u);
+  EXPECT_EQ(ready[0], (WorkItem{WorkKind::kTrain, 0, 0}));
+  EXPECT_EQ(ready[1], (WorkItem{WorkKind::kTrain, 1, 0}));
+  p.Leased(ready[0]);
+  ASSERT_TRUE(p.NextTrain().has_value());
+  EXPECT_EQ(p.NextTrain()->episode, 1);
+  p.Leased(ready[1]);
+  EXPECT_FALSE(p.NextTrain().has_value()) << "episode 2 waits until episode 0 is back";
+  EXPECT_TRUE(p.Ready(10).empty());
+  // Episode 1's summary overtakes episode 0's: it is held, not counted.
+  EXPECT_TRUE(p.CompleteTrain(Train(1)));
+  EXPECT_FALSE(p.CompleteTrain(Train(1))) << "a duplicate is refused";
+  EXPECT_EQ(p.train_done(), 0);
+  EXPECT_FALSE(p.NextTrain().has_value()) << "episode 1 is back, episode 2 is outside the window";
+  // Episode 0 is lost and handed out again; episode 1 stays back.
+  p.Lost({WorkKind::kTrain, 0, 0});
+  ASSERT_EQ(p.Ready(10).size(), 1u);
+  EXPECT_EQ(p.Ready(10)[0].episode, 0);
+  p.Leased({WorkKind::kTrain, 0, 0});
+  EXPECT_TRUE(p.CompleteTrain(Train(0)));
+  EXPECT_EQ(p.train_done(), 2) << "0 and the held 1 count together";
+  EXPECT_EQ(p.NextTrain()->episode, 2);
+  ASSERT_TRUE(p.OfferCheckpoint({.episodes_done = 2}));
+  auto c = p.TakeCommit();
+  ASSERT_TRUE(c.has_value());
+  ASSERT_EQ(c->episodes.size(), 2u);
+  EXPECT_EQ(c->episodes[0].episode, 0);
+  EXPECT_EQ(c->episodes[1].episode, 1);
+}
+
+TEST(RunProgressTest, RewindingForgetsResultsHeldAheadOfTheWindow) {
+  RunShape shape{.episodes = 4, .eval_every = 0, .num_training = 1, .num_validation = 1, .train_window = 2};
+  RunProgress p(shape, 0, {});
+  p.Leased({WorkKind::kTrain, 0, 0});
+  p.Leased({WorkKind::kTrain, 1, 0});
+  ASSERT_TRUE(p.CompleteTrain(Train(1)));
+  p.RewindToCommitted();
+  EXPECT_EQ(p.train_done(), 0);
+  ASSERT_EQ(p.Ready(10).size(), 2u) << "both episodes are handed out again";
+  p.Leased({WorkKind::kTrain, 0, 0});
+  p.Leased({WorkKind::kTrain, 1, 0});
+  ASSERT_TRUE(p.CompleteTrain(Train(0)));
+  EXPECT_EQ(p.train_done(), 1) << "the result held before the rewind is gone";
+}
+
 TEST(PlacementTest, FillsFreeSlotsEvenlyAndStopsWhenFull) {
   auto placed = PlaceRuns({1, 2, 3, 4, 5}, {{"a", 2, 0}, {"b", 2, 1}});
   ASSERT_EQ(placed.size(), 3u);

@@ -75,13 +75,14 @@ Status EnsureIdentity(const std::string& dir, const std::string& name, pki::Role
 
 int UpCommand(const std::vector<std::string>& args) {
   std::string db = "btrl.db", log_dir;
-  int slots = 0, workers = 0, runs_per_slot = 1;
+  int slots = 0, workers = 0, runs_per_slot = 1, train_window = 2;
   dds::DdsOptions d;
   Flags f("up");
   f.String("db", &db, "the results database");
   f.Int("slots", &slots, "learner slots (runs trained at once; 0: one per core)");
   f.Int("runs-per-slot", &runs_per_slot, "runs placed per slot: one trains while another's worker simulates");
-  f.Int("workers", &workers, "simulation workers (0: slots x runs-per-slot + 1)");
+  f.Int("train-window", &train_window, "training episodes of a run out at once (1 or 2)");
+  f.Int("workers", &workers, "simulation workers (0: slots x runs-per-slot x train-window + 1)");
   f.String("log-dir", &log_dir, "per-process logs (default <db>.logs)");
   AddDdsFlags(f, &d);
   if (auto exit_code = f.ParseCommandLine(args)) return *exit_code;
@@ -89,7 +90,9 @@ int UpCommand(const std::vector<std::string>& args) {
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (slots <= 0) slots = cores;
   if (runs_per_slot < 1 || runs_per_slot > 16) return Fail("up", "--runs-per-slot must be in 1..16", 2);
-  if (workers <= 0) workers = slots * runs_per_slot + 1;
+  if (train_window < 1 || train_window > 2) return Fail("up", "--train-window must be 1 or 2", 2);
+  // Every run keeps one worker per episode of its window busy, and one more runs evaluations.
+  if (workers <= 0) workers = slots * runs_per_slot * train_window + 1;
   if (slots > 64 || workers > 256) return Fail("up", "at most 64 slots and 256 workers on one host", 2);
   if (log_dir.empty()) log_dir = db + ".logs";
   std::error_code ec;
@@ -120,7 +123,8 @@ int UpCommand(const std::vector<std::string>& args) {
     }
   }
   std::vector<Child> children;
-  children.push_back({"scheduler", with_dds({"scheduler", "--db", db, "--runs-per-slot", std::to_string(runs_per_slot)},
+  children.push_back({"scheduler", with_dds({"scheduler", "--db", db, "--runs-per-slot", std::to_string(runs_per_slot),
+                                                      "--train-window", std::to_string(train_window)},
                                             "scheduler")});
   children.push_back({"learner", with_dds({"learner", "--slots", std::to_string(slots), "--id",
                                             service::HostName() + "/learner"},

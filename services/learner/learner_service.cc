@@ -7,6 +7,7 @@
 #include <deque>
 #include <map>
 #include <mutex>
+#include <set>
 #include <thread>
 #include <vector>
 
@@ -120,6 +121,7 @@ class LearnerService::Impl {
   LearnerOptions options_;
   uint64_t incarnation_ = service::NewIncarnation();
   std::atomic<bool> stop_{false};
+  std::atomic<bool> status_due_{false};  // publish before the next period (a run was placed)
   std::unique_ptr<dds::Participant> dds_;
   dds::Writer<msg::ActReply> reply_w_;
   dds::Writer<msg::LearnerStatus> status_w_;
@@ -129,6 +131,7 @@ class LearnerService::Impl {
 
   std::mutex route_mu_;  // guards the maps below
   std::map<int64_t, int> route_;  // run -> slot
+  std::set<int64_t> trained_;     // runs past their last training episode (evaluations only)
   std::map<int64_t, uint64_t> epochs_;  // run -> placed epoch
   uint64_t scheduler_incarnation_ = 0;
   std::map<int64_t, std::shared_ptr<Placement>> waiting_;  // placements waiting for their checkpoint
@@ -268,6 +271,7 @@ void LearnerService::Impl::OnPlacement(const msg::RunPlacement& p) {
       for (const auto& [run, slot] : route_) drops.push_back({slot, run});
       route_.clear();
       epochs_.clear();
+      trained_.clear();
       waiting_.clear();
       assembling_.clear();
       scheduler_incarnation_ = p.scheduler_incarnation();
@@ -289,6 +293,7 @@ void LearnerService::Impl::OnPlacement(const msg::RunPlacement& p) {
       Push(it->second, std::move(w));
       route_.erase(it);
       epochs_.erase(p.run_id());
+      trained_.erase(p.run_id());
     }
     waiting_.erase(p.run_id());
     return;
@@ -370,14 +375,17 @@ void LearnerService::Impl::TryPlace(int64_t run_id) {
     if (r != route_.end()) {
       slot = r->second;
     } else {
+      // A run that only serves its evaluations costs inference, not gradient steps: it does not
+      // count against a slot, so the next run trains beside it instead of beside another trainer.
       std::vector<int> load(slots_.size(), 0);
-      for (const auto& [run, s] : route_) ++load[s];
+      for (const auto& [run, s] : route_) load[s] += !trained_.contains(run);
       for (size_t s = 1; s < load.size(); ++s) {
         if (load[s] < load[slot]) slot = static_cast<int>(s);
       }
     }
     route_[run_id] = slot;
     epochs_[run_id] = place->epoch;
+    trained_.erase(run_id);
   }
   Work w;
   w.kind = Work::kPlace;
@@ -430,6 +438,7 @@ void LearnerService::Impl::HandlePlace(Slot& slot, Placement& p) {
   e.held.clear();
   BTRL_LOG(INFO) << "learner " << options_.learner_id << ": run " << p.run_id << " placement " << p.epoch
                  << (p.resume_episode > 0 ? " resumed at episode " + std::to_string(p.resume_episode) : " started");
+  status_due_.store(true);  // the scheduler hands out the run's episodes once it hears of it
 }
 
 void LearnerService::Impl::HandleRequest(Slot& slot, const msg::ActRequest& req) {
@@ -490,6 +499,10 @@ void LearnerService::Impl::HandleRequest(Slot& slot, const msg::ActRequest& req)
 }
 
 void LearnerService::Impl::AfterHandled(Slot& slot, int64_t run_id, RunEntry& e) {
+  if (e.server->episodes_done() == e.server->options().episodes) {
+    std::lock_guard<std::mutex> lock(route_mu_);
+    trained_.insert(run_id);
+  }
   if (auto c = e.server->TakeCheckpoint()) PublishCheckpoint(run_id, e.epoch, *c);
   if (auto w = e.server->TakeWeights()) PublishWeights(run_id, *w);
 }
@@ -604,9 +617,10 @@ Status LearnerService::Impl::Run(const std::atomic<bool>* stop) {
   BTRL_LOG(INFO) << "learner " << options_.learner_id << ": " << options_.slots << " slots on DDS domain "
                  << options_.dds.domain_id;
   while (!stop_.load() && !(stop != nullptr && stop->load())) {
+    status_due_.store(false);
     PublishStatus(service::MonotonicSeconds());
-    for (int i = 0; i < 5 && !stop_.load() && !(stop != nullptr && stop->load()); ++i) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    for (int i = 0; i < 25 && !status_due_.load() && !stop_.load() && !(stop != nullptr && stop->load()); ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
   }
   Shutdown();

@@ -100,13 +100,15 @@ std::optional<ActionReply> RunServer::HandleTrain(const ActionRequest& r) {
                                          " is outside the run's budget of " + std::to_string(options_.episodes));
   }
   if (r.episode > episodes_done_) return std::nullopt;  // lag 0: its predecessor is still running
-  if (r.episode < episodes_done_ && !(r.episode == current_.episode && current_.ended)) {
+  const bool cached = r.episode == current_.episode || (r.episode == previous_.episode && previous_.ended);
+  if (r.episode < episodes_done_ && !cached) {
     return Reject(&counters_.stale, "training episode " + std::to_string(r.episode) + " is already done");
   }
-  EpisodeCache& ep = current_;
-  if (ep.episode != r.episode) {
-    ep = EpisodeCache{.episode = r.episode, .rng = setup_.plan.ExploreStream(r.episode)};
+  if (!cached) {  // r.episode == episodes_done_: a new episode starts
+    previous_ = std::move(current_);
+    current_ = EpisodeCache{.episode = r.episode, .rng = setup_.plan.ExploreStream(r.episode)};
   }
+  EpisodeCache& ep = r.episode == current_.episode ? current_ : previous_;
   if (r.transition.has_value()) {
     if (!r.end && r.transition->next_obs != r.obs) {
       return Reject(&counters_.malformed, "transition " + std::to_string(r.transition->index) +

@@ -11,10 +11,12 @@
 // Transport-free: requests and replies are plain structs; services/learner/learner_service.h
 // converts DDS messages to these and back.
 //
-// Exactly-once under retries: a training episode's served actions are cached until the next one
-// starts, so a worker re-running a lost episode from step 0 gets the same actions back (its
-// observations are checked against the cache) and its transitions, already inserted, are counted
-// as duplicates and stored once. Evaluation requests use a frozen policy per evaluation version
+// Exactly-once under retries: the served actions of the two newest training episodes are cached,
+// so a worker re-running a lost episode from step 0 gets the same actions back (its observations
+// are checked against the cache) and its transitions, already inserted, are counted as duplicates
+// and stored once. Two, because the scheduler may lease episode e + 1 before e's summary is back
+// (scheduler/policy/run_progress.h): e + 1 can start here while e's worker is lost on the way to
+// the scheduler, and e is then re-run. Evaluation requests use a frozen policy per evaluation version
 // (training episodes done when it was frozen), kept for the last kKeptSnapshots versions.
 //
 // Thread safety: none; one slot thread drives a RunServer.
@@ -133,7 +135,8 @@ class RunServer {
   train::RunSetup setup_;
   std::unique_ptr<train::RunLearner> learner_;
   int64_t episodes_done_ = 0;
-  EpisodeCache current_;
+  EpisodeCache current_;   // the newest training episode served
+  EpisodeCache previous_;  // the one before it (ended)
   std::map<int64_t, std::unique_ptr<rl::SacPolicy>> snapshots_;
   int64_t replay_checkpointed_ = 0;  // replay rows already sent with a checkpoint
   std::optional<CheckpointOut> checkpoint_;

@@ -208,6 +208,37 @@ TEST(RunServerTest, AReRunEpisodeGetsTheSameActionsAndStoresItsTransitionsOnce) 
   EXPECT_EQ((*server)->env_steps(), r->transitions);
 }
 
+TEST(RunServerTest, AnEpisodeLostAfterItsSuccessorStartedIsReplayedFromItsCache) {
+  // The scheduler leases episode e + 1 before e's summary is back; if e's worker dies between
+  // its end and its summary, e is re-run while e + 1 is already being served.
+  rl::ConfigureLearnerMath();
+  train::TrainOptions o = train::testing::TinyOptions("bt-sac", 5, 0);
+  auto server = RunServer::Create(o, 100);
+  ASSERT_TRUE(server.ok());
+  LoopbackWorker w(server->get(), o);
+  const rollout::RunPlan& plan = w.setup().plan;
+  auto run = [&](int64_t e) { return w.Run(EpisodeMode::kTrain, e, plan.training[plan.ContextIndexForEpisode(e)]); };
+  auto first0 = run(0);
+  ASSERT_TRUE(first0.ok()) << first0.status();
+  auto first1 = run(1);
+  ASSERT_TRUE(first1.ok()) << first1.status();
+  const int64_t steps = (*server)->env_steps();
+  const int64_t grads = (*server)->gradient_steps();
+  auto again0 = run(0);
+  ASSERT_TRUE(again0.ok()) << again0.status();
+  EXPECT_EQ(again0->episode_return, first0->episode_return) << "the same actions are served again";
+  auto again1 = run(1);
+  ASSERT_TRUE(again1.ok()) << again1.status();
+  EXPECT_EQ(again1->episode_return, first1->episode_return);
+  EXPECT_EQ((*server)->env_steps(), steps) << "nothing is inserted twice";
+  EXPECT_EQ((*server)->gradient_steps(), grads);
+  EXPECT_EQ((*server)->episodes_done(), 2);
+  EXPECT_GT((*server)->counters().duplicates, 0u);
+  ASSERT_TRUE(run(2).ok());
+  EXPECT_FALSE(run(0).ok()) << "two episodes later, episode 0 is no longer kept";
+  EXPECT_GT((*server)->counters().stale, 0u);
+}
+
 TEST(RunServerTest, BadRequestsAreRejectedCountedAndChangeNothing) {
   rl::ConfigureLearnerMath();
   train::TrainOptions o = train::testing::TinyOptions("bt-sac", 5, 0);
