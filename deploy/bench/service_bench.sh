@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The sweep service's performance figures, measured side by side in one run on this machine:
-#   1. the learner's gradient steps/s inside the service (one run on one slot, lag 0 and lag 1)
-#      against `btrl bench`'s explicit-gradient figure for the same networks;
+#   1. the learner's gradient steps/s inside the service on one slot (one run at lag 0 with train
+#      window 1 and 2, one run at lag 1, two runs at lag 0) against `btrl bench`'s
+#      explicit-gradient figure for the same networks, with the slot's busy fraction;
 #   2. sweep scaling: a 10-run sweep on `btrl up --slots 2` against the sum of the same runs'
 #      in-process times (`btrl train`, one after another); the goal is service <= 1.1 x sum / 2.
 # Not a test (minutes, and it needs a quiet machine): run it by hand, paste the figures.
@@ -23,42 +24,48 @@ echo "machine.load_average  $(cut -d' ' -f1-3 /proc/loadavg) (start)"
 # 1. Learner gradient steps/s.
 bench=$("$B" bench --sections sac | sed -n 's/^sac.explicit_gradients *\([0-9.]*\).*/\1/p')
 echo "bench.sac_explicit_steps_per_s  $bench"
-for setup in "0 1" "0 2" "1 2"; do
-  read -r lag window <<<"$setup"
+# lag, train window, runs on the one slot (2: the slot trains one run while the other's worker simulates).
+for setup in "0 1 1" "0 2 1" "1 2 1" "0 2 2"; do
+  read -r lag window rps <<<"$setup"
   cat >"$T/one.pbtxt" <<CFG
 name: "bench-learner-lag$lag"
 task: "obstacle2d"
 methods: ["bt-sac"]
 num_contexts: [20]
-num_seeds: 1
+num_seeds: $rps
 episodes: $((EPISODES * 3))
 max_policy_lag: $lag
 evaluation { eval_every: 0 }
 CFG
-  "$B" up --domain "$DOMAIN" --db "$T/learner$lag$window.db" --slots 1 --train-window "$window" --workers "$window" \
+  "$B" up --domain "$DOMAIN" --db "$T/learner$lag$window$rps.db" --slots 1 --train-window "$window" \
+      --runs-per-slot "$rps" --workers $((window * rps)) \
       >"$T/up.log" 2>&1 &
   UP=$!
   "$B" sweep launch "$T/one.pbtxt" --domain "$DOMAIN" >/dev/null
   samples=()
+  busies=()
   while :; do
     sleep 1
-    line=$(python3 - "$T/learner$lag$window.db.status.json" <<'PY' 2>/dev/null || true
+    line=$(python3 - "$T/learner$lag$window$rps.db.status.json" <<'PY' 2>/dev/null || true
 import json, sys
 s = json.load(open(sys.argv[1]))
 sw = s["sweeps"][0] if s["sweeps"] else None
 steps = max((l["gradient_steps_per_s"] for l in s["learners"]), default=0)
-print(f'{steps:.1f} {1 if sw and sw["done"] + sw["failed"] == sw["runs"] else 0} {sw["episodes_done"] if sw else 0}')
+busy = max((l.get("busy", 0) for l in s["learners"]), default=0)
+print(f'{steps:.1f} {1 if sw and sw["done"] + sw["failed"] == sw["runs"] else 0} {sw["episodes_done"] if sw else 0} {busy:.3f}')
 PY
 )
     [ -z "$line" ] && continue
-    read -r steps over done_eps <<<"$line"
+    read -r steps over done_eps busy <<<"$line"
     [ "$over" = 1 ] && break
     # Past the warm-up (100 random transitions) and before the final evaluation.
-    if [ "$done_eps" -gt 40 ] && [ "$done_eps" -lt $((EPISODES * 3 - 5)) ]; then samples+=("$steps"); fi
+    if [ "$done_eps" -gt $((40 * rps)) ] && [ "$done_eps" -lt $(((EPISODES * 3 - 5) * rps)) ]; then samples+=("$steps"); busies+=("$busy"); fi
   done
   kill -TERM "$UP"; wait "$UP" 2>/dev/null || true; UP=""
-  med=$(printf '%s\n' "${samples[@]}" | sort -g | awk '{a[NR]=$1} END {print (NR ? a[int((NR+1)/2)] : 0)}')
-  echo "service.learner_steps_per_s lag $lag train_window $window workers $window  median $med over ${#samples[@]} samples  ($(awk -v a="$med" -v b="$bench" 'BEGIN {printf "%.0f%%", 100 * a / b}') of btrl bench)"
+  median() { printf '%s\n' "$@" | sort -g | awk '{a[NR]=$1} END {print (NR ? a[int((NR+1)/2)] : 0)}'; }
+  med=$(median "${samples[@]}")
+  busy_med=$(median "${busies[@]}")
+  echo "service.learner_steps_per_s lag $lag train_window $window runs_on_slot $rps workers $((window * rps))  median $med over ${#samples[@]} samples  ($(awk -v a="$med" -v b="$bench" 'BEGIN {printf "%.0f%%", 100 * a / b}') of btrl bench), learner busy $busy_med"
 done
 
 # 2. Sweep scaling: 10 runs, in process one after another, then on 2 slots.

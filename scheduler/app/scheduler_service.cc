@@ -93,6 +93,7 @@ struct LearnerView {
   double last_seen = 0;
   int slots = 0;
   double steps_per_s = 0;
+  double busy = 0;
   std::map<int64_t, uint64_t> hosted;  // run -> epoch, as it reports
 };
 
@@ -415,6 +416,7 @@ void SchedulerService::Impl::Handle(const msg::LearnerStatus& s) {
   l.last_seen = service::MonotonicSeconds();
   l.slots = s.slots();
   l.steps_per_s = s.gradient_steps_per_s();
+  l.busy = s.busy_fraction();
   l.hosted.clear();
   if (s.scheduler_incarnation() == incarnation_) {
     for (const msg::HostedRun& h : s.runs()) l.hosted[h.run_id()] = h.run_epoch();
@@ -879,6 +881,7 @@ void SchedulerService::Impl::PublishStatus(double now) {
       sl.slots(l.slots);
       sl.runs(static_cast<int32_t>(l.hosted.size()));
       sl.gradient_steps_per_s(l.steps_per_s);
+      sl.busy_fraction(l.busy);
       st.slots().push_back(sl);
     }
     for (const auto& [wid, w] : workers_) {
@@ -897,6 +900,7 @@ void SchedulerService::Impl::PublishStatus(double now) {
     p->set_slots(l.slots);
     p->set_runs(static_cast<int32_t>(l.hosted.size()));
     p->set_gradient_steps_per_s(l.steps_per_s);
+    p->set_busy(l.busy);
   }
   for (const auto& [wid, w] : workers_) {
     status::WorkerLoad* p = file.add_workers();

@@ -236,8 +236,8 @@ void PrintServiceStatus(const status::ServiceStatus& st, int64_t want, bool tty)
                 s.episodes_per_s(), s.stopped() ? "-" : Duration(s.eta_s()).c_str(), Duration(s.wall_s()).c_str());
   }
   for (const status::LearnerLoad& l : st.learners()) {
-    std::printf("learner %s: %d slots, %d runs, %.0f gradient steps/s\n", l.id().c_str(), l.slots(), l.runs(),
-                l.gradient_steps_per_s());
+    std::printf("learner %s: %d slots, %d runs, %.0f gradient steps/s, busy %3.0f%%\n", l.id().c_str(), l.slots(),
+                l.runs(), l.gradient_steps_per_s(), 100 * l.busy());
   }
   int alive = 0;
   for (const status::WorkerLoad& w : st.workers()) {

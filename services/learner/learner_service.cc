@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <condition_variable>
 #include <cstring>
 #include <deque>
@@ -99,6 +100,7 @@ class LearnerService::Impl {
     std::vector<msg::HostedRun> view;
     RejectCounters counters;
     int64_t gradient_steps = 0;
+    double busy_s = 0;  // seconds spent on work, cumulative
   };
 
   void Shutdown();
@@ -110,7 +112,7 @@ class LearnerService::Impl {
   void PublishCheckpoint(int64_t run_id, uint64_t epoch, const CheckpointOut& c);
   void PublishWeights(int64_t run_id, const rl::PolicySnapshot& s);
   void RejectReply(const msg::ActRequest& req, const std::string& why);
-  void UpdateView(Slot& slot);
+  void UpdateView(Slot& slot, double busy_s);
   void OnRequest(const msg::ActRequest& r);
   void OnPlacement(const msg::RunPlacement& p);
   void OnChunk(const msg::CheckpointChunk& c);
@@ -142,6 +144,7 @@ class LearnerService::Impl {
   double last_warn_ = 0;
   int warn_suppressed_ = 0;
   int64_t last_steps_ = 0;
+  double last_busy_ = 0;
   double last_status_ = 0;
 };
 
@@ -406,12 +409,13 @@ void LearnerService::Impl::SlotLoop(int index) {
       w = std::move(slot.queue.front());
       slot.queue.pop_front();
     }
+    const double t0 = service::MonotonicSeconds();
     switch (w.kind) {
       case Work::kRequest: HandleRequest(slot, w.request); break;
       case Work::kPlace: HandlePlace(slot, *w.place); break;
       case Work::kDrop: slot.runs.erase(w.run_id); break;
     }
-    UpdateView(slot);
+    UpdateView(slot, service::MonotonicSeconds() - t0);
   }
 }
 
@@ -544,7 +548,7 @@ void LearnerService::Impl::PublishWeights(int64_t run_id, const rl::PolicySnapsh
   weights_w_.Write(w);
 }
 
-void LearnerService::Impl::UpdateView(Slot& slot) {
+void LearnerService::Impl::UpdateView(Slot& slot, double busy_s) {
   std::vector<msg::HostedRun> view;
   RejectCounters sum;
   int64_t steps = 0;
@@ -574,6 +578,7 @@ void LearnerService::Impl::UpdateView(Slot& slot) {
   slot.counters.duplicates = std::max(slot.counters.duplicates, sum.duplicates);
   slot.counters.inserted = std::max(slot.counters.inserted, sum.inserted);
   slot.gradient_steps = steps;
+  slot.busy_s += busy_s;
 }
 
 void LearnerService::Impl::PublishStatus(double now) {
@@ -590,8 +595,10 @@ void LearnerService::Impl::PublishStatus(double now) {
   s.slots(static_cast<int32_t>(slots_.size()));
   RejectCounters c;
   int64_t steps = 0;
+  double busy = 0;
   for (auto& slot : slots_) {
     std::lock_guard<std::mutex> lock(slot->view_mu);
+    busy += slot->busy_s;
     for (const auto& h : slot->view) s.runs().push_back(h);
     c.malformed += slot->counters.malformed;
     c.stale += slot->counters.stale;
@@ -602,7 +609,9 @@ void LearnerService::Impl::PublishStatus(double now) {
   }
   const double dt = now - last_status_;
   s.gradient_steps_per_s(last_status_ > 0 && dt > 0 ? std::max<double>(0, steps - last_steps_) / dt : 0);
+  s.busy_fraction(last_status_ > 0 && dt > 0 ? std::clamp((busy - last_busy_) / (dt * slots_.size()), 0.0, 1.0) : 0);
   last_steps_ = steps;
+  last_busy_ = busy;
   last_status_ = now;
   s.rejected_malformed(c.malformed + rejected_malformed_.load());
   s.rejected_unknown_run(rejected_unknown_.load());

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
@@ -143,6 +144,12 @@ bool WorkerService::Impl::Cancelled(uint64_t lease) {
   return cancel_current_.load() || stop_.load() || (external_stop_ != nullptr && external_stop_->load());
 }
 
+// Sends a request and waits for its reply. The stream topic is volatile: a request written before
+// the learner's reader has matched this writer (discovery, and the DDS-Security handshake, can take
+// seconds across hosts) is never delivered, and so is a reply written before ours has matched. So
+// nothing is sent until a reader is matched, and an unanswered request is sent again after 1, 2, 4
+// and then every 8 s. A repeat is harmless: the learner answers a repeated (episode, step) from its
+// cache and stores a repeated transition once (services/learner/run_server.h).
 StatusOr<msg::ActReply> WorkerService::Impl::Call(msg::ActRequest req) {
   const double deadline = service::MonotonicSeconds() + options_.action_timeout_s;
   for (;;) {
@@ -150,17 +157,32 @@ StatusOr<msg::ActReply> WorkerService::Impl::Call(msg::ActRequest req) {
       std::lock_guard<std::mutex> lock(mu_);
       reply_.reset();
     }
-    if (!request_w_.Write(req)) return UnavailableError("could not publish the action request");
+    double next_send = service::MonotonicSeconds();
+    double resend_after = 1.0;
+    int sent = 0;
     std::unique_lock<std::mutex> lock(mu_);
     for (;;) {
       if (Cancelled(req.lease_id())) return CancelledError("the episode's lease was cancelled");
       if (reply_.has_value() && reply_->step() == req.step()) break;
       reply_.reset();
-      if (service::MonotonicSeconds() > deadline) {
+      const double now = service::MonotonicSeconds();
+      if (now > deadline) {
         return UnavailableError("no reply from the learner of run " + std::to_string(req.run_id()) + " within " +
-                                std::to_string(options_.action_timeout_s) + " s");
+                                std::to_string(options_.action_timeout_s) + " s (" +
+                                (sent == 0 ? "no learner reader matched" : "request sent " + std::to_string(sent) + " times") +
+                                ")");
       }
-      cv_.wait_for(lock, std::chrono::milliseconds(50));
+      if (now >= next_send && request_w_.matched() > 0) {
+        lock.unlock();
+        const bool ok = request_w_.Write(req);
+        lock.lock();
+        if (!ok) return UnavailableError("could not publish the action request");
+        ++sent;
+        next_send = now + resend_after;
+        resend_after = std::min(8.0, 2 * resend_after);
+        continue;  // the reply may have come while unlocked
+      }
+      cv_.wait_for(lock, std::chrono::milliseconds(sent == 0 ? 5 : 50));
     }
     msg::ActReply r = *reply_;
     reply_.reset();
