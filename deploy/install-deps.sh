@@ -14,7 +14,9 @@ PACKAGES=(
   libtinyxml2-dev
   libfastrtps-dev fastddsgen fastdds-tools
   libgtest-dev libgmock-dev
-  iproute2
+  libssl-dev openssl             # btrl pki (DDS-Security certificates and signed documents)
+  iproute2                       # multi-host tests in network namespaces
+  slurmctld slurmd slurm-client munge  # deploy/slurm and its test on a private Slurm cluster
   gnuplot-nox fonts-dejavu-core  # btrl report draws its figures with gnuplot (SVG + pngcairo)
   libpng-dev chromium            # report tests: decode PNGs; render index.html headless
 )

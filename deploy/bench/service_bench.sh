@@ -24,6 +24,13 @@ echo "machine.load_average  $(cut -d' ' -f1-3 /proc/loadavg) (start)"
 # 1. Learner gradient steps/s.
 bench=$("$B" bench --sections sac | sed -n 's/^sac.explicit_gradients *\([0-9.]*\).*/\1/p')
 echo "bench.sac_explicit_steps_per_s  $bench"
+# The same figure while the other core computes too (two benches at once): in the service the
+# workers simulate on the other core while the learner trains, so this is the learner's ceiling.
+"$B" bench --sections sac >"$T/pair" 2>/dev/null &
+pair=$("$B" bench --sections sac | sed -n 's/^sac.explicit_gradients *\([0-9.]*\).*/\1/p')
+wait
+pair2=$(sed -n 's/^sac.explicit_gradients *\([0-9.]*\).*/\1/p' "$T/pair")
+echo "bench.sac_explicit_steps_per_s_two_at_once  $pair and $pair2  ($(awk -v a="$pair" -v b="$pair2" -v c="$bench" 'BEGIN {printf "%.0f%%", 50 * (a + b) / c}') of one alone)"
 # lag, train window, runs on the one slot (2: the slot trains one run while the other's worker simulates).
 for setup in "0 1 1" "0 2 1" "1 2 1" "0 2 2"; do
   read -r lag window rps <<<"$setup"
@@ -92,6 +99,13 @@ for n in 1 5 10 20 30; do
   done
 done
 echo "inprocess.sum  wall $sum s (half: $(awk -v a="$sum" 'BEGIN {print a / 2}') s)  cpu $cpu_sum s"
+# What the two cores give two independent processes: the same 10 runs, two `btrl train` at a time.
+# If the cores were independent this would take half the sum; the service cannot beat it.
+t0=$(now)
+for n in 1 5 10 20 30; do for s in 0 1; do echo "$n $s"; done; done |
+  xargs -P 2 -L 1 sh -c '"$0" train --contexts "$2" --seed "$3" --episodes "$1" --progress-every 0 >/dev/null' "$B" "$EPISODES"
+par=$(awk -v a="$(now)" -v b="$t0" 'BEGIN {print a - b}')
+echo "inprocess.two_at_a_time  wall $par s  ($(awk -v a="$par" -v b="$sum" 'BEGIN {printf "%.3f", a / (b / 2)}') x half the sum: what two concurrent processes get from these cores)"
 for setup in "1 1 3" "1 2 5" "2 2 9"; do
   read -r rps window workers <<<"$setup"
   # `time` around `btrl up` counts every child it reaps: scheduler, learner, workers.
@@ -107,6 +121,6 @@ for setup in "1 1 3" "1 2 5" "2 2 9"; do
   wait "$UP" 2>/dev/null || true; UP=""
   read -r _ u sy <"$T/upcpu"
   cpu=$(awk -v a="$u" -v b="$sy" 'BEGIN {print a + b}')
-  echo "service.sweep slots=2 runs_per_slot=$rps train_window=$window workers=$workers  wall $t s  ($(awk -v a="$t" -v b="$sum" 'BEGIN {printf "%.3f", a / (b / 2)}') x half the in-process sum; goal <= 1.1)  cpu $cpu s ($(awk -v a="$cpu" -v b="$cpu_sum" 'BEGIN {printf "%+.1f%%", 100 * (a / b - 1)}') vs in process)"
+  echo "service.sweep slots=2 runs_per_slot=$rps train_window=$window workers=$workers  wall $t s  ($(awk -v a="$t" -v b="$sum" 'BEGIN {printf "%.3f", a / (b / 2)}') x half the in-process sum; goal <= 1.1; $(awk -v a="$t" -v b="$par" 'BEGIN {printf "%.3f", a / b}') x two at a time)  cpu $cpu s ($(awk -v a="$cpu" -v b="$cpu_sum" 'BEGIN {printf "%+.1f%%", 100 * (a / b - 1)}') vs in process)"
 done
 echo "machine.load_average  $(cut -d' ' -f1-3 /proc/loadavg) (end)"

@@ -130,7 +130,7 @@ class SchedulerService::Impl {
   Status AddRun(int64_t sweep_id, int64_t run_id, const config::RunSpec& spec, const config::SweepConfig& config);
   void CheckLiveness(double now);
   void LoseLearner(const std::string& id, const std::string& why);
-  void Unplace(RunState& r);
+  void Unplace(RunState& r, bool rewind = true);
   void Place(double now);
   Status SendPlacement(RunState& r);
   void Assign(double now);
@@ -524,7 +524,10 @@ void SchedulerService::Impl::CancelLease(uint64_t lease_id, bool send) {
   leases_.erase(it);
 }
 
-void SchedulerService::Impl::Unplace(RunState& r) {
+// Takes a run off its learner: its leases are cancelled and the learner told to drop it. With
+// `rewind`, the run goes back to pending from its last committed checkpoint; without, the caller
+// decides its phase (a finished run).
+void SchedulerService::Impl::Unplace(RunState& r, bool rewind) {
   std::vector<uint64_t> cancel;
   for (const auto& [id, l] : leases_) {
     if (l.run == r.id) cancel.push_back(id);
@@ -539,9 +542,10 @@ void SchedulerService::Impl::Unplace(RunState& r) {
     p.drop(true);
     place_w_.Write(p);
   }
-  r.phase = RunState::kPending;
   r.ready = false;
   r.learner.clear();
+  if (!rewind) return;
+  r.phase = RunState::kPending;
   if (Status s = ResumeProgress(r); !s.ok()) FailRun(r, s.message());
 }
 
@@ -799,7 +803,7 @@ void SchedulerService::Impl::CommitReady() {
         FailRun(r, "finishing: " + s.message());
         continue;
       }
-      Unplace(r);  // drop it from its learner
+      Unplace(r, /*rewind=*/false);  // drop it from its learner
       r.phase = RunState::kDone;
       r.progress.reset();
       BTRL_LOG(INFO) << "scheduler: run " << r.id << " finished";
