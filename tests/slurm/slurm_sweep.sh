@@ -1,0 +1,230 @@
+#!/usr/bin/env bash
+# deploy/slurm/btrl-sweep.sbatch on a real Slurm: a private single-node Slurm 22.05 cluster
+# (tests/slurm/private_cluster.sh: munged, slurmctld, slurmd on localhost with their own key, config,
+# state and ports) runs a tiny sweep with DDS-Security on:
+#   1. submitted, it finishes (COMPLETED, exit 0) with every run's curve and validation in the
+#      database, per-process logs and an identity per process;
+#   2. submitted again on a fresh database and scancel'ed mid-sweep: every btrl process stops
+#      (nothing is left running), the database holds part of the sweep; the same command submitted
+#      again resumes it (no second sweep) and ends with curves and validation evaluations identical
+#      to the uninterrupted run; a client without a certificate cannot reach the scheduler;
+#   3. a finished sweep submitted again runs nothing;
+#   4. an allocation with fewer cores than the learner slots asked for fails before anything starts,
+#      with a message naming the numbers.
+# DDS domains 80..99. Exit 77 (skipped) only when the Slurm or munge binaries are missing.
+# SLURM_TEST_KEEP=DIR keeps the job outputs, logs and databases (copied to DIR).
+# Usage: slurm_sweep.sh path/to/btrl
+set -uo pipefail
+BTRL="$(readlink -f "$1")"
+HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+SBATCH_SCRIPT="$(readlink -f "$HERE/../../deploy/slurm/btrl-sweep.sbatch")"
+# shellcheck source=tests/slurm/private_cluster.sh
+. "$HERE/private_cluster.sh"
+
+missing=$(cluster_missing)
+if [ -n "$missing" ]; then
+  echo "SKIP: Slurm / munge binaries missing ($missing); apt-get install slurmctld slurmd slurm-client munge"
+  exit 77
+fi
+[ "$(id -u)" -eq 0 ] || { echo "SKIP: the private Slurm cluster runs slurmd and munged as root / munge"; exit 77; }
+
+T=$(mktemp -d /tmp/btrl-slurm.XXXXXX)
+chmod 0755 "$T"  # munged (user munge) must reach its directories below
+W="$T/work"
+mkdir -p "$W"
+
+# The processes of the jobs: every one names a path under $W (db, PKI, logs) on its command line;
+# the Slurm daemons and munged use $T/slurm only.
+mine() { pgrep -f -- "$W/"; }
+kill_mine() {
+  local p
+  for p in $(mine); do kill -TERM "$p" 2>/dev/null; done
+  sleep 1
+  for p in $(mine); do kill -KILL "$p" 2>/dev/null; done
+}
+cleanup() {
+  cluster_stop
+  kill_mine
+  [ -n "${SLURM_TEST_KEEP:-}" ] && mkdir -p "$SLURM_TEST_KEEP" && cp -r "$W" "$T/slurm/log" "$SLURM_TEST_KEEP/"
+  rm -rf "$T"
+}
+trap cleanup EXIT
+fails=0
+pass() { echo "ok   $1"; }
+fail() { echo "FAIL $1"; fails=$((fails + 1)); }
+
+free_port_pair() {  # two free TCP ports from this shell's pid
+  local p
+  for ((k = 0; k < 200; k++)); do
+    p=$((20000 + (($$ + 2 * k) % 20000)))
+    if [ -z "$(ss -Hltn "( sport = :$p or sport = :$((p + 1)) )" 2>/dev/null)" ]; then
+      echo "$p"
+      return 0
+    fi
+  done
+  return 1
+}
+PORT=$(free_port_pair) || { echo "FAIL no free port pair for slurmctld/slurmd"; exit 1; }
+D=$((80 + ($$ % 5) * 4))  # this run uses D..D+3, all in 80..99
+CPUS=$(env -u OMP_NUM_THREADS -u OMP_THREAD_LIMIT nproc)  # nproc obeys OMP_NUM_THREADS
+
+if ! cluster_start "$T/slurm" "$PORT"; then
+  echo "FAIL the private Slurm cluster did not start (ports $PORT/$((PORT + 1)))"
+  tail -5 "$T/slurm/log/"*.log 2>/dev/null
+  exit 1
+fi
+pass "private Slurm cluster: munged, slurmctld :$PORT, slurmd :$((PORT + 1)), node btrl-n0 idle with $CPUS CPUs"
+
+cat >"$W/tiny.pbtxt" <<'CFG'
+name: "slurm-tiny"
+task: "obstacle2d"
+methods: ["bt-sac"]
+num_contexts: [2, 3]
+num_seeds: 1
+base_seed: 5
+episodes: 200
+checkpoint_every: 20
+evaluation { eval_every: 20 num_validation: 4 }
+sac { batch_size: 32 learning_starts: 20 hidden: [32, 32] }
+CFG
+
+# submit DB DOMAIN [sbatch options...] -> job id
+submit() {
+  local db="$1" domain="$2"
+  shift 2
+  sbatch --parsable -D "$W" -o "$W/job-%j.out" "$@" \
+    --export="ALL,BTRL_BIN=$BTRL,BTRL_DB=$db,BTRL_DDS_DOMAIN=$domain,BTRL_DDS_SECURITY=$W/pki${SUBMIT_EXPORT:-}" \
+    "$SBATCH_SCRIPT" "$W/tiny.pbtxt"
+}
+results() {  # DB -> curve and evaluation rows without run ids
+  "$BTRL" sql --db "$1" --format csv \
+    "SELECT r.num_contexts, r.seed, c.episode, c.mean_return, c.collisions, c.successes FROM curve c JOIN runs r ON r.id = c.run_id ORDER BY r.num_contexts, r.seed, c.episode"
+  "$BTRL" sql --db "$1" --format csv \
+    "SELECT r.num_contexts, r.seed, e.context_idx, e.episode_return, e.outcome, e.steps FROM evaluations e JOIN runs r ON r.id = e.run_id ORDER BY r.num_contexts, r.seed, e.context_idx"
+}
+count() { "$BTRL" sql --db "$1" --format csv "$2" 2>/dev/null | tail -1; }
+settle() {  # until the cluster has no job and no process of this test is left (or 40 s)
+  for _ in $(seq 1 80); do
+    [ -z "$(squeue -h -o %i 2>/dev/null)" ] && [ -z "$(mine)" ] && return 0
+    sleep 0.5
+  done
+  return 1
+}
+
+# 1. An uninterrupted sweep.
+t0=$SECONDS
+job=$(submit "$W/clean.db" "$D" -N1 -c "$CPUS") || fail "sbatch refused the job"
+state=$(wait_job "$job" 170)
+t_clean=$((SECONDS - t0))
+exit_code=$(job_field "$job" ExitCode)
+finished=$(count "$W/clean.db" "SELECT COUNT(*) FROM runs WHERE status = 'finished'")
+curve=$(count "$W/clean.db" "SELECT COUNT(*) FROM curve")
+evals=$(count "$W/clean.db" "SELECT COUNT(*) FROM evaluations")
+logs="$W/clean.db.logs/job-$job"
+if [ "$state" = COMPLETED ] && [ "$exit_code" = "0:0" ] && [ "$finished" = 2 ] && [ "$curve" -ge 8 ] 2>/dev/null &&
+   [ "$evals" = 8 ]; then
+  pass "sbatch btrl-sweep.sbatch: job $job COMPLETED in ${t_clean}s, 2 runs finished, $curve curve points, $evals validation episodes"
+else
+  fail "uninterrupted job $job: state $state, exit $exit_code, runs finished $finished, curve $curve, evals $evals: $(tail -5 "$W/job-$job.out" 2>/dev/null)"
+fi
+if [ -s "$logs/scheduler.log" ] && [ -s "$logs/btrl-n0/learner.log" ] && [ -s "$logs/node-btrl-n0.log" ] &&
+   [ "$(find "$logs/btrl-n0" -name 'worker-*.log' | wc -l)" -eq $((CPUS + 1)) ]; then
+  pass "logs per process in <db>.logs/job-$job: scheduler, btrl-n0/learner, $((CPUS + 1)) btrl-n0/worker-*, node-btrl-n0"
+else
+  fail "logs missing under $logs: $(cd "$logs" 2>/dev/null && find . -name '*.log' | tr '\n' ' ')"
+fi
+ids=$("$BTRL" pki list "$W/pki" 2>&1)
+if grep -q "^learner-btrl-n0 .*valid" <<<"$ids" && grep -q "^worker-btrl-n0-0 .*valid" <<<"$ids" &&
+   grep -q "^scheduler .*valid" <<<"$ids" && grep -q "DDS-Security on" "$W/job-$job.out"; then
+  pass "DDS-Security on: the job made a CA and an identity per process ($(grep -c valid <<<"$ids") valid)"
+else
+  fail "identities: $ids / $(grep btrl-sweep "$W/job-$job.out" | head -5)"
+fi
+settle || fail "after job $job: still running: $(squeue -h 2>/dev/null) $(mine | tr '\n' ' ')"
+results "$W/clean.db" >"$W/clean.csv"
+
+# 2. scancel mid-sweep, then the same command again.
+job=$(submit "$W/cut.db" $((D + 1)) -N1 -c "$CPUS") || fail "sbatch refused the job"
+running() { case "$(job_field "$job" JobState)" in RUNNING|PENDING|CONFIGURING) return 0 ;; esac; return 1; }
+for _ in $(seq 1 300); do  # the scheduler is up once the sweep is in the database
+  [ "$(count "$W/cut.db" "SELECT COUNT(*) FROM sweeps")" = 1 ] 2>/dev/null && break
+  running || break
+  sleep 0.2
+done
+"$BTRL" sweep launch "$W/tiny.pbtxt" --domain $((D + 1)) --timeout 2 >"$W/intruder.out" 2>"$W/intruder.err"
+rc=$?
+if [ "$rc" -eq 1 ] && grep -q "no scheduler answered" "$W/intruder.err"; then
+  pass "a client without a certificate cannot reach the job's scheduler"
+else
+  fail "unauthenticated client: exit $rc, $(cat "$W/intruder.err" "$W/intruder.out")"
+fi
+for _ in $(seq 1 300); do
+  [ "$(count "$W/cut.db" "SELECT COUNT(*) FROM episodes")" -ge 60 ] 2>/dev/null && break
+  running || break
+  sleep 0.2
+done
+episodes=$(count "$W/cut.db" "SELECT COUNT(*) FROM episodes")
+scancel "$job"
+state=$(wait_job "$job" 60)
+if settle; then
+  pass "scancel of job $job ($episodes of 400 episodes committed): $state, no btrl process left"
+else
+  fail "after scancel of $job: still running: $(squeue -h 2>/dev/null) / $(mine | xargs -r ps -o pid,args -p)"
+fi
+logs="$W/cut.db.logs/job-$job"
+if grep -q "stop signal" "$W/job-$job.out" && grep -q "btrl-node btrl-n0: stopped" "$logs/node-btrl-n0.log" &&
+   ! grep -q "SIGKILL" "$logs/node-btrl-n0.log" && [ "$(grep -c "stopped (exit 0)" "$logs/node-btrl-n0.log")" -eq $((CPUS + 2)) ]; then
+  pass "on scancel the batch script, the learner and every worker stopped cleanly on SIGTERM (exit 0)"
+else
+  fail "unclean stop: $(grep -h "btrl-sweep\|btrl-node" "$W/job-$job.out" "$logs/node-btrl-n0.log" | tail -8)"
+fi
+unfinished=$(count "$W/cut.db" "SELECT COUNT(*) FROM sweeps WHERE finished_at IS NULL")
+[ "$unfinished" = 1 ] || fail "the cancelled sweep should be unfinished in the database (got $unfinished unfinished)"
+
+job2=$(submit "$W/cut.db" $((D + 2)) -N1 -c "$CPUS") || fail "sbatch refused the resubmission"
+state=$(wait_job "$job2" 170)
+results "$W/cut.db" >"$W/cut.csv"
+sweeps=$(count "$W/cut.db" "SELECT COUNT(*) FROM sweeps")
+if [ "$state" = COMPLETED ] && [ "$(job_field "$job2" ExitCode)" = "0:0" ] && [ "$sweeps" = 1 ] &&
+   grep -q "unfinished" "$W/job-$job2.out" && [ -s "$W/clean.csv" ] && cmp -s "$W/clean.csv" "$W/cut.csv"; then
+  pass "resubmitted (job $job2): the sweep resumed and ended identical to the uninterrupted run (curves and validation)"
+else
+  fail "resumed sweep (job $job2): state $state, sweeps $sweeps: $(diff "$W/clean.csv" "$W/cut.csv" | head -5) $(tail -4 "$W/job-$job2.out")"
+fi
+settle || fail "after job $job2: still running: $(squeue -h 2>/dev/null) $(mine | tr '\n' ' ')"
+
+# 3. A finished sweep submitted again.
+job=$(submit "$W/clean.db" $((D + 3)) -N1 -c "$CPUS")
+state=$(wait_job "$job" 60)
+if [ "$state" = COMPLETED ] && grep -q "has already finished; nothing to do" "$W/job-$job.out" &&
+   [ ! -d "$W/clean.db.logs/job-$job/btrl-n0" ]; then
+  pass "a finished sweep submitted again: nothing runs"
+else
+  fail "finished sweep resubmitted: $state, $(tail -3 "$W/job-$job.out")"
+fi
+
+# 4. Too few cores.
+job=$(SUBMIT_EXPORT=",BTRL_SLOTS_PER_NODE=2" submit "$W/small.db" "$D" -N1 -n1 -c1)
+state=$(wait_job "$job" 60)
+if [ "$state" = FAILED ] && [ "$(job_field "$job" ExitCode)" = "2:0" ] &&
+   grep -q "node btrl-n0 has 1 allocated core(s), fewer than the job needs there: 2 learner slot(s)" "$W/job-$job.out" &&
+   [ ! -e "$W/small.db" ]; then
+  pass "an allocation with fewer cores than learner slots: $(grep -o 'error: .*(one core each)' "$W/job-$job.out")"
+else
+  fail "too few cores: $state $(job_field "$job" ExitCode): $(cat "$W/job-$job.out")"
+fi
+
+settle
+left=$(mine)
+if [ -z "$left" ] && [ -z "$(squeue -h 2>/dev/null)" ]; then
+  pass "nothing of the sweeps is left running"
+else
+  fail "left running: $(echo "$left" | xargs -r ps -o pid,args -p)"
+fi
+
+if [ "$fails" -gt 0 ]; then
+  echo "$fails check(s) failed; job outputs:"
+  tail -n 15 "$W"/job-*.out
+  exit 1
+fi
+echo "all Slurm checks passed"
