@@ -21,8 +21,8 @@
 #   BTRL_DDS_SECURITY      a `btrl pki` directory (default $SLURM_SUBMIT_DIR/btrl-pki, created with
 #                          `btrl pki init` if missing; the identities this job needs are issued
 #                          there); `off` disables DDS-Security
-#   ROS_DISCOVERY_SERVER   passed through to every process (srun exports the environment); see
-#                          the discovery hook below
+#   ROS_DISCOVERY_SERVER   IP:PORT of a Fast DDS discovery server, for btrl_net without multicast;
+#                          read by Fast DDS in every process (see "Discovery across nodes" below)
 #
 # Resume: the scheduler reloads every unfinished sweep from the database when it starts. A job
 # that finds the config's sweep (same name, same text) unfinished in BTRL_DB therefore does not
@@ -131,13 +131,26 @@ domain="${BTRL_DDS_DOMAIN:-$((1 + SLURM_JOB_ID % 232))}"
 is_count "$domain" && [ "$domain" -le 232 ] || die "BTRL_DDS_DOMAIN='$domain' must be a DDS domain id in 0..232"
 if [ "${#nodes[@]}" -eq 1 ]; then profile="${BTRL_DDS_PROFILE:-btrl_local}"; else profile="${BTRL_DDS_PROFILE:-btrl_net}"; fi
 dds=(--domain "$domain" --dds-profile "$profile")
-# Discovery across nodes. Without a discovery server the processes find each other by multicast
-# (btrl_net); with ROS_DISCOVERY_SERVER=IP:PORT[;IP:PORT] in the environment Fast DDS 2.9 makes
-# every participant a client of that server (fastdds discovery -i 0 -l IP -p PORT), read by Fast
-# DDS itself, so it reaches every srun task unchanged.
+# Discovery across nodes. Without a discovery server the processes of btrl_net find each other by
+# multicast. With ROS_DISCOVERY_SERVER=IP:PORT in the environment, Fast DDS 2.9 itself makes every
+# btrl_net participant a client of that server (e.g. `fastdds discovery -i 0 -l IP -p PORT` on the
+# first node), and srun hands the variable to every task. Measured here: btrl_net processes with
+# it set and no server running never meet (`sweep launch` times out), and meet once the server
+# runs; btrl_local ignores it (it sets its own transports), which is right on one node. With
+# DDS-Security on, a plain `fastdds discovery` server is an unauthenticated participant the secure
+# ones refuse (measured: no discovery); the server must then be a secure participant of the
+# sweep's PKI, which is what the hook below is for. Until then: multicast, or security off.
 # HOOK(discovery-server): when btrl processes take a discovery-server flag (issue 8, other branch),
 # append it here, e.g. dds+=(--discovery-server "$BTRL_DISCOVERY_SERVER"), and pass it on to the nodes.
-[ -n "${ROS_DISCOVERY_SERVER:-}" ] && say "discovery through ROS_DISCOVERY_SERVER=$ROS_DISCOVERY_SERVER"
+if [ -n "${ROS_DISCOVERY_SERVER:-}" ]; then
+  if [ "$profile" = btrl_local ]; then
+    say "note: ROS_DISCOVERY_SERVER is set but profile btrl_local ignores it (one node: shared memory + loopback)"
+  else
+    say "discovery through the discovery server ROS_DISCOVERY_SERVER=$ROS_DISCOVERY_SERVER"
+    [ "${BTRL_DDS_SECURITY:-}" = off ] ||
+      say "warning: with DDS-Security on, the discovery server must itself be a secure participant of the sweep's PKI; a plain \`fastdds discovery\` is refused and nothing is discovered (BTRL_DDS_SECURITY=off, or multicast)"
+  fi
+fi
 
 pki="${BTRL_DDS_SECURITY:-$PWD/btrl-pki}"
 unset BTRL_DDS_SECURITY BTRL_DDS_IDENTITY  # every process gets its identity by flag
@@ -246,10 +259,11 @@ stop_all() {
     kill -0 "$p" 2>/dev/null && kill -TERM "$p" 2>/dev/null
     wait "$p" 2>/dev/null
   done
-  if [ -n "$sched_pid" ] && kill -0 "$sched_pid" 2>/dev/null; then
-    kill -TERM "$sched_pid"
+  if [ -n "$sched_pid" ]; then
+    kill -TERM "$sched_pid" 2>/dev/null  # on scancel Slurm has sent it one already
     wait "$sched_pid"
     say "scheduler stopped (exit $?)"
+    sched_pid=""
   fi
 }
 
@@ -289,9 +303,10 @@ while :; do
   if ! kill -0 "$sched_pid" 2>/dev/null; then
     wait "$sched_pid"
     rc=$?
-    [ "$stopping" -eq 0 ] || break
+    [ "$stopping" -eq 0 ] || { say "scheduler stopped (exit $rc)"; sched_pid=""; break; }
     if [ "$rc" -eq 0 ]; then
-      say "the scheduler stopped (someone sent it SIGTERM); stopping"
+      say "the scheduler stopped (exit 0: someone sent it SIGTERM); stopping"
+      sched_pid=""
       break
     fi
     [ $((SECONDS - sched_t0)) -gt 60 ] && sched_starts=0

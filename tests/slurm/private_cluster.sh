@@ -1,10 +1,13 @@
 # shellcheck shell=bash
-# A private single-node Slurm 22.05 cluster for tests, sourced by slurm_sweep.sh: munged as user
-# munge with a fresh key, slurmctld and slurmd in the foreground (-D) as this shell's children, all
-# state, spool, sockets and logs under one directory, localhost only, no accounting. The node is
-# called btrl-n0 (NodeAddr 127.0.0.1) and has this machine's CPUs.
+# A private Slurm 22.05 cluster on this machine for tests, sourced by slurm_sweep.sh: munged as user
+# munge with a fresh key, slurmctld and one slurmd per node in the foreground (-D) as this shell's
+# children, all state, spool, sockets and logs under one directory, localhost only, no accounting.
+# The nodes are btrl-n0, btrl-n1, ... (NodeAddr 127.0.0.1, a slurmd port each), each with this
+# machine's CPUs: one machine, several Slurm nodes, so multi-node jobs run for real (srun to
+# another node's slurmd) while every process stays on this host.
 #
-#   cluster_start DIR PORT   slurmctld on PORT, slurmd on PORT+1; exports SLURM_CONF; waits for idle
+#   cluster_start DIR PORT [NODES]   slurmctld on PORT, node i's slurmd on PORT+1+i (NODES default
+#                                    1); exports SLURM_CONF; waits until every node is idle
 #   cluster_stop             cancels every job of the cluster, waits for them, stops the daemons
 #   job_field JOBID FIELD    one field of `scontrol show job` (JobState, ExitCode, ...)
 #   wait_job JOBID SECONDS   until the job has ended (or SECONDS passed); echoes its JobState
@@ -14,7 +17,7 @@
 CLUSTER_DIR=""
 MUNGED_PID=""
 SLURMCTLD_PID=""
-SLURMD_PID=""
+SLURMD_PIDS=()
 
 cluster_missing() {  # prints the missing binaries, if any
   local b missing=""
@@ -26,10 +29,11 @@ cluster_missing() {  # prints the missing binaries, if any
 
 cluster_start() {
   CLUSTER_DIR="$1"
-  local port="$2" cpus
+  local port="$2" count="${3:-1}" cpus n
   cpus=$(env -u OMP_NUM_THREADS -u OMP_THREAD_LIMIT nproc)  # nproc obeys OMP_NUM_THREADS
   export PATH="$PATH:/usr/sbin"
-  mkdir -p "$CLUSTER_DIR"/{munge,munge-run,state,spool,log}
+  mkdir -p "$CLUSTER_DIR"/{munge,munge-run,state,log}
+  for ((n = 0; n < count; n++)); do mkdir -p "$CLUSTER_DIR/spool/btrl-n$n"; done
   # munged refuses a key or a socket directory others may write; the key is fresh for this cluster.
   chown munge:munge "$CLUSTER_DIR/munge" "$CLUSTER_DIR/munge-run"
   chmod 0700 "$CLUSTER_DIR/munge"
@@ -40,26 +44,24 @@ cluster_start() {
     --seed-file="$CLUSTER_DIR/munge/munged.seed" --log-file="$CLUSTER_DIR/log/munged.log" \
     >>"$CLUSTER_DIR/log/munged.out" 2>&1 &
   MUNGED_PID=$!
-  local i
-  for i in $(seq 1 50); do [ -S "$CLUSTER_DIR/munge-run/munge.socket.2" ] && break; sleep 0.1; done
+  for _ in $(seq 1 50); do [ -S "$CLUSTER_DIR/munge-run/munge.socket.2" ] && break; sleep 0.1; done
   [ -S "$CLUSTER_DIR/munge-run/munge.socket.2" ] || { echo "munged did not start: $(tail -3 "$CLUSTER_DIR/log/munged.log")"; return 1; }
 
   cat >"$CLUSTER_DIR/slurm.conf" <<CONF
 ClusterName=btrltest
 SlurmctldHost=$(hostname -s)(127.0.0.1)
 SlurmctldPort=$port
-SlurmdPort=$((port + 1))
 SlurmUser=root
 SlurmdUser=root
 AuthType=auth/munge
 AuthInfo=socket=$CLUSTER_DIR/munge-run/munge.socket.2
 CredType=cred/munge
 StateSaveLocation=$CLUSTER_DIR/state
-SlurmdSpoolDir=$CLUSTER_DIR/spool
+SlurmdSpoolDir=$CLUSTER_DIR/spool/%n
 SlurmctldPidFile=$CLUSTER_DIR/slurmctld.pid
-SlurmdPidFile=$CLUSTER_DIR/slurmd.pid
+SlurmdPidFile=$CLUSTER_DIR/slurmd-%n.pid
 SlurmctldLogFile=$CLUSTER_DIR/log/slurmctld.log
-SlurmdLogFile=$CLUSTER_DIR/log/slurmd.log
+SlurmdLogFile=$CLUSTER_DIR/log/slurmd-%n.log
 ProctrackType=proctrack/linuxproc
 TaskPlugin=task/none
 MpiDefault=none
@@ -74,19 +76,24 @@ ReturnToService=2
 KillWait=15
 SlurmdTimeout=120
 InactiveLimit=0
-NodeName=btrl-n0 NodeAddr=127.0.0.1 CPUs=$cpus State=UNKNOWN
-PartitionName=debug Nodes=btrl-n0 Default=YES MaxTime=INFINITE State=UP
+PartitionName=debug Nodes=btrl-n[0-$((count - 1))] Default=YES MaxTime=INFINITE State=UP
 CONF
+  for ((n = 0; n < count; n++)); do
+    echo "NodeName=btrl-n$n NodeAddr=127.0.0.1 Port=$((port + 1 + n)) CPUs=$cpus State=UNKNOWN" >>"$CLUSTER_DIR/slurm.conf"
+  done
   export SLURM_CONF="$CLUSTER_DIR/slurm.conf"
   slurmctld -D -c -f "$SLURM_CONF" >>"$CLUSTER_DIR/log/slurmctld.out" 2>&1 &
   SLURMCTLD_PID=$!
-  slurmd -D -N btrl-n0 -f "$SLURM_CONF" >>"$CLUSTER_DIR/log/slurmd.out" 2>&1 &
-  SLURMD_PID=$!
-  for i in $(seq 1 150); do
-    [ "$(sinfo -h -n btrl-n0 -o %t 2>/dev/null)" = "idle" ] && return 0
+  for ((n = 0; n < count; n++)); do
+    slurmd -D -N "btrl-n$n" -f "$SLURM_CONF" >>"$CLUSTER_DIR/log/slurmd-btrl-n$n.out" 2>&1 &
+    SLURMD_PIDS+=($!)
+  done
+  for _ in $(seq 1 150); do
+    [ "$(sinfo -h -o %t 2>/dev/null | sort -u)" = "idle" ] &&
+      [ "$(sinfo -h -N -o %N 2>/dev/null | sort -u | wc -l)" -eq "$count" ] && return 0
     sleep 0.2
   done
-  echo "the private Slurm did not come up idle: sinfo '$(sinfo -h -o %t 2>&1)'; $(tail -3 "$CLUSTER_DIR/log/slurmctld.log" 2>/dev/null) $(tail -3 "$CLUSTER_DIR/log/slurmd.log" 2>/dev/null)"
+  echo "the private Slurm did not come up idle: sinfo '$(sinfo -h -o %t 2>&1)'; $(tail -3 "$CLUSTER_DIR/log/slurmctld.log" 2>/dev/null) $(tail -3 "$CLUSTER_DIR"/log/slurmd-*.log 2>/dev/null)"
   return 1
 }
 
@@ -109,7 +116,7 @@ wait_job() {
 }
 
 cluster_stop() {
-  local i jobs
+  local jobs
   if [ -n "$SLURMCTLD_PID" ] && kill -0 "$SLURMCTLD_PID" 2>/dev/null; then
     jobs=$(squeue -h -o %i 2>/dev/null | tr '\n' ' ')
     # shellcheck disable=SC2086
@@ -117,14 +124,14 @@ cluster_stop() {
     for _ in $(seq 1 60); do [ -z "$(squeue -h -o %i 2>/dev/null)" ] && break; sleep 0.5; done
   fi
   local p
-  for p in "$SLURMD_PID" "$SLURMCTLD_PID" "$MUNGED_PID"; do
+  for p in "${SLURMD_PIDS[@]}" "$SLURMCTLD_PID" "$MUNGED_PID"; do
     [ -n "$p" ] && kill -TERM "$p" 2>/dev/null
   done
-  for p in "$SLURMD_PID" "$SLURMCTLD_PID" "$MUNGED_PID"; do
+  for p in "${SLURMD_PIDS[@]}" "$SLURMCTLD_PID" "$MUNGED_PID"; do
     [ -n "$p" ] || continue
     for _ in $(seq 1 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
     kill -KILL "$p" 2>/dev/null
     wait "$p" 2>/dev/null
   done
-  SLURMD_PID="" SLURMCTLD_PID="" MUNGED_PID=""
+  SLURMD_PIDS=() SLURMCTLD_PID="" MUNGED_PID=""
 }

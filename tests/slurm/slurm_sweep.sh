@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
-# deploy/slurm/btrl-sweep.sbatch on a real Slurm: a private single-node Slurm 22.05 cluster
-# (tests/slurm/private_cluster.sh: munged, slurmctld, slurmd on localhost with their own key, config,
-# state and ports) runs a tiny sweep with DDS-Security on:
-#   1. submitted, it finishes (COMPLETED, exit 0) with every run's curve and validation in the
-#      database, per-process logs and an identity per process;
-#   2. submitted again on a fresh database and scancel'ed mid-sweep: every btrl process stops
+# deploy/slurm/btrl-sweep.sbatch on a real Slurm: a private Slurm 22.05 cluster of two nodes on
+# this machine (tests/slurm/private_cluster.sh: munged, slurmctld and a slurmd per node on
+# localhost with their own key, config, state and ports) runs a tiny sweep with DDS-Security on:
+#   1. submitted on two nodes, it finishes (COMPLETED, exit 0): the scheduler on btrl-n0, the
+#      learner and workers on btrl-n1 through srun (profile btrl_net), every run's curve and
+#      validation in the database, per-process logs and an identity per process; the scheduler
+#      answers the operator's identity and no client without a certificate;
+#   2. submitted again on one node and a fresh database and scancel'ed mid-sweep: every btrl process stops
 #      (nothing is left running), the database holds part of the sweep; the same command submitted
 #      again resumes it (no second sweep) and ends with curves and validation evaluations identical
-#      to the uninterrupted run; a client without a certificate cannot reach the scheduler;
+#      to the uninterrupted run;
 #   3. a finished sweep submitted again runs nothing;
 #   4. an allocation with fewer cores than the learner slots asked for fails before anything starts,
 #      with a message naming the numbers.
@@ -53,27 +55,27 @@ fails=0
 pass() { echo "ok   $1"; }
 fail() { echo "FAIL $1"; fails=$((fails + 1)); }
 
-free_port_pair() {  # two free TCP ports from this shell's pid
+free_ports() {  # three consecutive free TCP ports (slurmctld, two slurmd), from this shell's pid
   local p
   for ((k = 0; k < 200; k++)); do
-    p=$((20000 + (($$ + 2 * k) % 20000)))
-    if [ -z "$(ss -Hltn "( sport = :$p or sport = :$((p + 1)) )" 2>/dev/null)" ]; then
+    p=$((20000 + (($$ + 3 * k) % 20000)))
+    if [ -z "$(ss -Hltn "( sport = :$p or sport = :$((p + 1)) or sport = :$((p + 2)) )" 2>/dev/null)" ]; then
       echo "$p"
       return 0
     fi
   done
   return 1
 }
-PORT=$(free_port_pair) || { echo "FAIL no free port pair for slurmctld/slurmd"; exit 1; }
+PORT=$(free_ports) || { echo "FAIL no three free ports for slurmctld and slurmd"; exit 1; }
 D=$((80 + ($$ % 5) * 4))  # this run uses D..D+3, all in 80..99
 CPUS=$(env -u OMP_NUM_THREADS -u OMP_THREAD_LIMIT nproc)  # nproc obeys OMP_NUM_THREADS
 
-if ! cluster_start "$T/slurm" "$PORT"; then
-  echo "FAIL the private Slurm cluster did not start (ports $PORT/$((PORT + 1)))"
+if ! cluster_start "$T/slurm" "$PORT" 2; then
+  echo "FAIL the private Slurm cluster did not start (ports $PORT..$((PORT + 2)))"
   tail -5 "$T/slurm/log/"*.log 2>/dev/null
   exit 1
 fi
-pass "private Slurm cluster: munged, slurmctld :$PORT, slurmd :$((PORT + 1)), node btrl-n0 idle with $CPUS CPUs"
+pass "private Slurm cluster: munged, slurmctld :$PORT, slurmd :$((PORT + 1)) and :$((PORT + 2)), nodes btrl-n0 and btrl-n1 idle with $CPUS CPUs each"
 
 cat >"$W/tiny.pbtxt" <<'CFG'
 name: "slurm-tiny"
@@ -111,9 +113,26 @@ settle() {  # until the cluster has no job and no process of this test is left (
   return 1
 }
 
-# 1. An uninterrupted sweep.
+# 1. An uninterrupted sweep on two nodes.
 t0=$SECONDS
-job=$(submit "$W/clean.db" "$D" -N1 -c "$CPUS") || fail "sbatch refused the job"
+job=$(submit "$W/clean.db" "$D" -N2 --ntasks-per-node=1 -c "$CPUS") || fail "sbatch refused the job"
+for _ in $(seq 1 300); do  # the scheduler is up once the sweep is in the database
+  [ "$(count "$W/clean.db" "SELECT COUNT(*) FROM sweeps")" = 1 ] 2>/dev/null && break
+  case "$(job_field "$job" JobState)" in RUNNING|PENDING|CONFIGURING) ;; *) break ;; esac
+  sleep 0.2
+done
+# The same request with the job's operator identity is answered (reachable); without a
+# certificate it is not.
+"$BTRL" sweep resume 1 --domain "$D" --dds-profile btrl_net --timeout 20 --dds-security "$W/pki" \
+  --dds-identity operator >"$W/operator.out" 2>"$W/operator.err"
+rc_op=$?
+"$BTRL" sweep resume 1 --domain "$D" --dds-profile btrl_net --timeout 3 >"$W/intruder.out" 2>"$W/intruder.err"
+rc=$?
+if [ "$rc_op" -ne 1 ] && [ "$rc" -eq 1 ] && grep -q "no scheduler answered" "$W/intruder.err"; then
+  pass "the job's scheduler answers the operator identity ($(cat "$W/operator.out" "$W/operator.err" | head -1)) and no client without a certificate"
+else
+  fail "operator exit $rc_op ($(cat "$W/operator.err")), client without a certificate exit $rc ($(cat "$W/intruder.err" "$W/intruder.out"))"
+fi
 state=$(wait_job "$job" 170)
 t_clean=$((SECONDS - t0))
 exit_code=$(job_field "$job" ExitCode)
@@ -122,19 +141,21 @@ curve=$(count "$W/clean.db" "SELECT COUNT(*) FROM curve")
 evals=$(count "$W/clean.db" "SELECT COUNT(*) FROM evaluations")
 logs="$W/clean.db.logs/job-$job"
 if [ "$state" = COMPLETED ] && [ "$exit_code" = "0:0" ] && [ "$finished" = 2 ] && [ "$curve" -ge 8 ] 2>/dev/null &&
-   [ "$evals" = 8 ]; then
-  pass "sbatch btrl-sweep.sbatch: job $job COMPLETED in ${t_clean}s, 2 runs finished, $curve curve points, $evals validation episodes"
+   [ "$evals" = 8 ] && grep -q "scheduler on btrl-n0" "$W/job-$job.out" &&
+   grep -q "learner nodes: btrl-n1 ($CPUS cores: $CPUS slots, $((CPUS + 1)) workers)" "$W/job-$job.out" &&
+   grep -q "profile btrl_net" "$W/job-$job.out"; then
+  pass "sbatch -N2 btrl-sweep.sbatch: job $job COMPLETED in ${t_clean}s (scheduler on btrl-n0, learner + $((CPUS + 1)) workers on btrl-n1, btrl_net), 2 runs, $curve curve points, $evals validation episodes"
 else
   fail "uninterrupted job $job: state $state, exit $exit_code, runs finished $finished, curve $curve, evals $evals: $(tail -5 "$W/job-$job.out" 2>/dev/null)"
 fi
-if [ -s "$logs/scheduler.log" ] && [ -s "$logs/btrl-n0/learner.log" ] && [ -s "$logs/node-btrl-n0.log" ] &&
-   [ "$(find "$logs/btrl-n0" -name 'worker-*.log' | wc -l)" -eq $((CPUS + 1)) ]; then
-  pass "logs per process in <db>.logs/job-$job: scheduler, btrl-n0/learner, $((CPUS + 1)) btrl-n0/worker-*, node-btrl-n0"
+if [ -s "$logs/scheduler.log" ] && [ -s "$logs/btrl-n1/learner.log" ] && [ -s "$logs/node-btrl-n1.log" ] &&
+   [ "$(find "$logs/btrl-n1" -name 'worker-*.log' | wc -l)" -eq $((CPUS + 1)) ] && [ ! -e "$logs/btrl-n0" ]; then
+  pass "logs per process in <db>.logs/job-$job: scheduler, btrl-n1/learner, $((CPUS + 1)) btrl-n1/worker-*, node-btrl-n1"
 else
   fail "logs missing under $logs: $(cd "$logs" 2>/dev/null && find . -name '*.log' | tr '\n' ' ')"
 fi
 ids=$("$BTRL" pki list "$W/pki" 2>&1)
-if grep -q "^learner-btrl-n0 .*valid" <<<"$ids" && grep -q "^worker-btrl-n0-0 .*valid" <<<"$ids" &&
+if grep -q "^learner-btrl-n1 .*valid" <<<"$ids" && grep -q "^worker-btrl-n1-0 .*valid" <<<"$ids" &&
    grep -q "^scheduler .*valid" <<<"$ids" && grep -q "DDS-Security on" "$W/job-$job.out"; then
   pass "DDS-Security on: the job made a CA and an identity per process ($(grep -c valid <<<"$ids") valid)"
 else
@@ -144,20 +165,8 @@ settle || fail "after job $job: still running: $(squeue -h 2>/dev/null) $(mine |
 results "$W/clean.db" >"$W/clean.csv"
 
 # 2. scancel mid-sweep, then the same command again.
-job=$(submit "$W/cut.db" $((D + 1)) -N1 -c "$CPUS") || fail "sbatch refused the job"
+job=$(submit "$W/cut.db" $((D + 1)) -N1 -w btrl-n0 -c "$CPUS") || fail "sbatch refused the job"
 running() { case "$(job_field "$job" JobState)" in RUNNING|PENDING|CONFIGURING) return 0 ;; esac; return 1; }
-for _ in $(seq 1 300); do  # the scheduler is up once the sweep is in the database
-  [ "$(count "$W/cut.db" "SELECT COUNT(*) FROM sweeps")" = 1 ] 2>/dev/null && break
-  running || break
-  sleep 0.2
-done
-"$BTRL" sweep launch "$W/tiny.pbtxt" --domain $((D + 1)) --timeout 2 >"$W/intruder.out" 2>"$W/intruder.err"
-rc=$?
-if [ "$rc" -eq 1 ] && grep -q "no scheduler answered" "$W/intruder.err"; then
-  pass "a client without a certificate cannot reach the job's scheduler"
-else
-  fail "unauthenticated client: exit $rc, $(cat "$W/intruder.err" "$W/intruder.out")"
-fi
 for _ in $(seq 1 300); do
   [ "$(count "$W/cut.db" "SELECT COUNT(*) FROM episodes")" -ge 60 ] 2>/dev/null && break
   running || break
@@ -173,38 +182,39 @@ else
 fi
 logs="$W/cut.db.logs/job-$job"
 if grep -q "stop signal" "$W/job-$job.out" && grep -q "btrl-node btrl-n0: stopped" "$logs/node-btrl-n0.log" &&
-   ! grep -q "SIGKILL" "$logs/node-btrl-n0.log" && [ "$(grep -c "stopped (exit 0)" "$logs/node-btrl-n0.log")" -eq $((CPUS + 2)) ]; then
-  pass "on scancel the batch script, the learner and every worker stopped cleanly on SIGTERM (exit 0)"
+   ! grep -q "SIGKILL" "$logs/node-btrl-n0.log" && [ "$(grep -c "stopped (exit 0)" "$logs/node-btrl-n0.log")" -eq $((CPUS + 2)) ] &&
+   grep -q "scheduler stopped (exit 0)" "$W/job-$job.out"; then
+  pass "on scancel the batch script, the scheduler, the learner and every worker stopped cleanly on SIGTERM (exit 0)"
 else
   fail "unclean stop: $(grep -h "btrl-sweep\|btrl-node" "$W/job-$job.out" "$logs/node-btrl-n0.log" | tail -8)"
 fi
 unfinished=$(count "$W/cut.db" "SELECT COUNT(*) FROM sweeps WHERE finished_at IS NULL")
 [ "$unfinished" = 1 ] || fail "the cancelled sweep should be unfinished in the database (got $unfinished unfinished)"
 
-job2=$(submit "$W/cut.db" $((D + 2)) -N1 -c "$CPUS") || fail "sbatch refused the resubmission"
+job2=$(submit "$W/cut.db" $((D + 2)) -N1 -w btrl-n0 -c "$CPUS") || fail "sbatch refused the resubmission"
 state=$(wait_job "$job2" 170)
 results "$W/cut.db" >"$W/cut.csv"
 sweeps=$(count "$W/cut.db" "SELECT COUNT(*) FROM sweeps")
 if [ "$state" = COMPLETED ] && [ "$(job_field "$job2" ExitCode)" = "0:0" ] && [ "$sweeps" = 1 ] &&
    grep -q "unfinished" "$W/job-$job2.out" && [ -s "$W/clean.csv" ] && cmp -s "$W/clean.csv" "$W/cut.csv"; then
-  pass "resubmitted (job $job2): the sweep resumed and ended identical to the uninterrupted run (curves and validation)"
+  pass "resubmitted (job $job2): the sweep resumed and ended identical to the uninterrupted two-node run (curves and validation)"
 else
   fail "resumed sweep (job $job2): state $state, sweeps $sweeps: $(diff "$W/clean.csv" "$W/cut.csv" | head -5) $(tail -4 "$W/job-$job2.out")"
 fi
 settle || fail "after job $job2: still running: $(squeue -h 2>/dev/null) $(mine | tr '\n' ' ')"
 
 # 3. A finished sweep submitted again.
-job=$(submit "$W/clean.db" $((D + 3)) -N1 -c "$CPUS")
+job=$(submit "$W/clean.db" $((D + 3)) -N1 -w btrl-n0 -c "$CPUS")
 state=$(wait_job "$job" 60)
 if [ "$state" = COMPLETED ] && grep -q "has already finished; nothing to do" "$W/job-$job.out" &&
-   [ ! -d "$W/clean.db.logs/job-$job/btrl-n0" ]; then
+   [ ! -d "$W/clean.db.logs/job-$job/btrl-n0" ] && [ ! -d "$W/clean.db.logs/job-$job/btrl-n1" ]; then
   pass "a finished sweep submitted again: nothing runs"
 else
   fail "finished sweep resubmitted: $state, $(tail -3 "$W/job-$job.out")"
 fi
 
 # 4. Too few cores.
-job=$(SUBMIT_EXPORT=",BTRL_SLOTS_PER_NODE=2" submit "$W/small.db" "$D" -N1 -n1 -c1)
+job=$(SUBMIT_EXPORT=",BTRL_SLOTS_PER_NODE=2" submit "$W/small.db" "$D" -N1 -w btrl-n0 -n1 -c1)
 state=$(wait_job "$job" 60)
 if [ "$state" = FAILED ] && [ "$(job_field "$job" ExitCode)" = "2:0" ] &&
    grep -q "node btrl-n0 has 1 allocated core(s), fewer than the job needs there: 2 learner slot(s)" "$W/job-$job.out" &&
