@@ -10,7 +10,7 @@
 #                                    1); exports SLURM_CONF; waits until every node is idle
 #   cluster_stop             cancels every job of the cluster, waits for them, stops the daemons
 #   job_field JOBID FIELD    one field of `scontrol show job` (JobState, ExitCode, ...)
-#   wait_job JOBID SECONDS   until the job has ended (or SECONDS passed); echoes its JobState
+#   wait_job JOBID SECONDS   until the job has ended (or SECONDS passed); sets JOB_STATE
 #
 # Everything is stopped by the pids this shell started; nothing else on the machine is touched.
 
@@ -101,17 +101,18 @@ job_field() {
   scontrol show job "$1" 2>/dev/null | tr ' ' '\n' | sed -n "s/^$2=//p" | head -1
 }
 
-wait_job() {
-  local id="$1" limit="$2" state="" t0=$SECONDS
+wait_job() {  # sets JOB_STATE (no command substitution: a SIGTERM to the test is handled at once)
+  local id="$1" limit="$2" t0=$SECONDS
+  JOB_STATE=""
   while [ $((SECONDS - t0)) -lt "$limit" ]; do
-    state=$(job_field "$id" JobState)
-    case "$state" in
+    JOB_STATE=$(job_field "$id" JobState)
+    case "$JOB_STATE" in
       PENDING|RUNNING|CONFIGURING|COMPLETING|SUSPENDED|"") ;;
-      *) echo "$state"; return 0 ;;
+      *) return 0 ;;
     esac
     sleep 0.5
   done
-  echo "${state:-UNKNOWN}(timeout)"
+  JOB_STATE="${JOB_STATE:-UNKNOWN}(timeout)"
   return 1
 }
 

@@ -51,6 +51,7 @@ cleanup() {
   rm -rf "$T"
 }
 trap cleanup EXIT
+trap 'exit 143' TERM INT  # a timeout's SIGTERM still runs cleanup
 fails=0
 pass() { echo "ok   $1"; }
 fail() { echo "FAIL $1"; fails=$((fails + 1)); }
@@ -133,7 +134,8 @@ if [ "$rc_op" -ne 1 ] && [ "$rc" -eq 1 ] && grep -q "no scheduler answered" "$W/
 else
   fail "operator exit $rc_op ($(cat "$W/operator.err")), client without a certificate exit $rc ($(cat "$W/intruder.err" "$W/intruder.out"))"
 fi
-state=$(wait_job "$job" 170)
+wait_job "$job" 170
+state="$JOB_STATE"
 t_clean=$((SECONDS - t0))
 exit_code=$(job_field "$job" ExitCode)
 finished=$(count "$W/clean.db" "SELECT COUNT(*) FROM runs WHERE status = 'finished'")
@@ -174,7 +176,8 @@ for _ in $(seq 1 300); do
 done
 episodes=$(count "$W/cut.db" "SELECT COUNT(*) FROM episodes")
 scancel "$job"
-state=$(wait_job "$job" 60)
+wait_job "$job" 60
+state="$JOB_STATE"
 if settle; then
   pass "scancel of job $job ($episodes of 400 episodes committed): $state, no btrl process left"
 else
@@ -192,7 +195,8 @@ unfinished=$(count "$W/cut.db" "SELECT COUNT(*) FROM sweeps WHERE finished_at IS
 [ "$unfinished" = 1 ] || fail "the cancelled sweep should be unfinished in the database (got $unfinished unfinished)"
 
 job2=$(submit "$W/cut.db" $((D + 2)) -N1 -w btrl-n0 -c "$CPUS") || fail "sbatch refused the resubmission"
-state=$(wait_job "$job2" 170)
+wait_job "$job2" 170
+state="$JOB_STATE"
 results "$W/cut.db" >"$W/cut.csv"
 sweeps=$(count "$W/cut.db" "SELECT COUNT(*) FROM sweeps")
 if [ "$state" = COMPLETED ] && [ "$(job_field "$job2" ExitCode)" = "0:0" ] && [ "$sweeps" = 1 ] &&
@@ -205,7 +209,8 @@ settle || fail "after job $job2: still running: $(squeue -h 2>/dev/null) $(mine 
 
 # 3. A finished sweep submitted again.
 job=$(submit "$W/clean.db" $((D + 3)) -N1 -w btrl-n0 -c "$CPUS")
-state=$(wait_job "$job" 60)
+wait_job "$job" 60
+state="$JOB_STATE"
 if [ "$state" = COMPLETED ] && grep -q "has already finished; nothing to do" "$W/job-$job.out" &&
    [ ! -d "$W/clean.db.logs/job-$job/btrl-n0" ] && [ ! -d "$W/clean.db.logs/job-$job/btrl-n1" ]; then
   pass "a finished sweep submitted again: nothing runs"
@@ -215,7 +220,8 @@ fi
 
 # 4. Too few cores.
 job=$(SUBMIT_EXPORT=",BTRL_SLOTS_PER_NODE=2" submit "$W/small.db" "$D" -N1 -w btrl-n0 -n1 -c1)
-state=$(wait_job "$job" 60)
+wait_job "$job" 60
+state="$JOB_STATE"
 if [ "$state" = FAILED ] && [ "$(job_field "$job" ExitCode)" = "2:0" ] &&
    grep -q "node btrl-n0 has 1 allocated core(s), fewer than the job needs there: 2 learner slot(s)" "$W/job-$job.out" &&
    [ ! -e "$W/small.db" ]; then
