@@ -296,8 +296,13 @@ while :; do
   sleep 2 &
   wait $! 2>/dev/null
   [ "$stopping" -eq 0 ] || break
-  if [ "$(sql "SELECT finished_at IS NOT NULL FROM sweeps WHERE id = $sweep_id")" = 1 ]; then
+  row=$(sql "SELECT finished_at IS NOT NULL, stopped_at IS NOT NULL FROM sweeps WHERE id = $sweep_id")
+  if [ "$row" = "1,0" ] || [ "$row" = "1,1" ]; then
     result=0
+    break
+  fi
+  if [ "$row" = "0,1" ]; then
+    say "sweep $sweep_id was stopped (btrl sweep stop); ending the job, nothing is lost"
     break
   fi
   if ! kill -0 "$sched_pid" 2>/dev/null; then
@@ -337,5 +342,5 @@ if [ "$result" -eq 0 ]; then
   [ "${failed:-1}" = 0 ] || exit 1
   exit 0
 fi
-say "sweep $sweep_id not finished; submit the same command again to resume it"
+say "sweep $sweep_id not finished; submit the same command again to resume it (a stopped sweep is resumed too)"
 exit 1

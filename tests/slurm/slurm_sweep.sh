@@ -10,7 +10,8 @@
 #      (nothing is left running), the database holds part of the sweep; the same command submitted
 #      again resumes it (no second sweep) and ends with curves and validation evaluations identical
 #      to the uninterrupted run;
-#   3. a finished sweep submitted again runs nothing;
+#   3. a finished sweep submitted again runs nothing; one of the same name with another config is
+#      refused;
 #   4. an allocation with fewer cores than the learner slots asked for fails before anything starts,
 #      with a message naming the numbers.
 # DDS domains 80..99. Exit 77 (skipped) only when the Slurm or munge binaries are missing.
@@ -97,7 +98,7 @@ submit() {
   shift 2
   sbatch --parsable -D "$W" -o "$W/job-%j.out" "$@" \
     --export="ALL,BTRL_BIN=$BTRL,BTRL_DB=$db,BTRL_DDS_DOMAIN=$domain,BTRL_DDS_SECURITY=$W/pki${SUBMIT_EXPORT:-}" \
-    "$SBATCH_SCRIPT" "$W/tiny.pbtxt"
+    "$SBATCH_SCRIPT" "${SUBMIT_CONFIG:-$W/tiny.pbtxt}"
 }
 results() {  # DB -> curve and evaluation rows without run ids
   "$BTRL" sql --db "$1" --format csv \
@@ -216,6 +217,18 @@ if [ "$state" = COMPLETED ] && grep -q "has already finished; nothing to do" "$W
   pass "a finished sweep submitted again: nothing runs"
 else
   fail "finished sweep resubmitted: $state, $(tail -3 "$W/job-$job.out")"
+fi
+
+# ... and the same sweep name with another config is refused.
+sed 's/^episodes: 200$/episodes: 240/' "$W/tiny.pbtxt" >"$W/tiny-changed.pbtxt"
+job=$(SUBMIT_CONFIG="$W/tiny-changed.pbtxt" submit "$W/clean.db" $((D + 3)) -N1 -w btrl-n0 -c "$CPUS")
+wait_job "$job" 60
+state="$JOB_STATE"
+if [ "$state" = FAILED ] && [ "$(job_field "$job" ExitCode)" = "2:0" ] &&
+   grep -q "already holds a sweep 'slurm-tiny' (id 1) with a different config" "$W/job-$job.out"; then
+  pass "the same sweep name with a different config is refused, naming the database and the sweep"
+else
+  fail "changed config: $state $(job_field "$job" ExitCode): $(cat "$W/job-$job.out")"
 fi
 
 # 4. Too few cores.
