@@ -86,7 +86,7 @@ methods: ["bt-sac"]
 num_contexts: [2, 3]
 num_seeds: 1
 base_seed: 5
-episodes: 200
+episodes: 120
 checkpoint_every: 20
 evaluation { eval_every: 20 num_validation: 4 }
 sac { batch_size: 32 learning_starts: 20 hidden: [32, 32] }
@@ -176,7 +176,7 @@ results "$W/clean.db" >"$W/clean.csv"
 job=$(submit "$W/cut.db" $((D + 1)) -N1 -w btrl-n0 -c "$CPUS") || fail "sbatch refused the job"
 running() { case "$(job_field "$job" JobState)" in RUNNING|PENDING|CONFIGURING) return 0 ;; esac; return 1; }
 for _ in $(seq 1 300); do
-  [ "$(count "$W/cut.db" "SELECT COUNT(*) FROM episodes")" -ge 60 ] 2>/dev/null && break
+  [ "$(count "$W/cut.db" "SELECT COUNT(*) FROM episodes")" -ge 40 ] 2>/dev/null && break
   running || break
   sleep 0.2
 done
@@ -185,7 +185,7 @@ scancel "$job"
 wait_job "$job" 60
 state="$JOB_STATE"
 if settle; then
-  pass "scancel of job $job ($episodes of 400 episodes committed): $state, no btrl process left"
+  pass "scancel of job $job ($episodes of 240 episodes committed): $state, no btrl process left"
 else
   fail "after scancel of $job: still running: $(squeue -h 2>/dev/null) / $(mine | xargs -r ps -o pid,args -p)"
 fi
@@ -225,7 +225,7 @@ else
 fi
 
 # ... and the same sweep name with another config is refused.
-sed 's/^episodes: 200$/episodes: 240/' "$W/tiny.pbtxt" >"$W/tiny-changed.pbtxt"
+sed 's/^episodes: 120$/episodes: 160/' "$W/tiny.pbtxt" >"$W/tiny-changed.pbtxt"
 job=$(SUBMIT_CONFIG="$W/tiny-changed.pbtxt" submit "$W/clean.db" $((D + 3)) -N1 -w btrl-n0 -c "$CPUS")
 wait_job "$job" 60
 state="$JOB_STATE"
