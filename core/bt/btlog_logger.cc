@@ -34,7 +34,9 @@ std::string PortText(const internal::CompiledTree& ct, const internal::CompiledN
   using Kind = internal::PortBinding::Kind;
   switch (b.kind) {
     case Kind::kUnconnected: return {};
-    case Kind::kLiteral: return FormatPortValue(ct.literals[b.index]);
+    // The value as written (an enum port's name, as BT.CPP keeps its remapping strings); a port
+    // left to its default shows the default.
+    case Kind::kLiteral: return b.key.empty() ? FormatPortValue(ct.literals[b.index]) : b.key;
     case Kind::kBlackboard: return b.key;
     case Kind::kLearnable: {
       const ParamComponent& c =

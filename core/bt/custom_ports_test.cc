@@ -141,6 +141,38 @@ class WrongHandle : public SyncActionNode {
   Input<Pose2D> p_;
 };
 
+// Every way BT.CPP's default-ports tutorial gives a port its default: a value, text converted at
+// load, a blackboard entry, the entry named like the port ({=}), an enum name.
+class Defaults : public SyncActionNode {
+ public:
+  explicit Defaults(const NodeInit& init)
+      : a_(init.Input<Pose2D>("a")), b_(init.Input<Pose2D>("b")), c_(init.Input<Pose2D>("c")),
+        d_(init.Input<Pose2D>("d")), color_(init.Input<Color>("color")),
+        out_(init.Output<std::string>("out")) {}
+  static PortList ProvidedPorts() {
+    return {InputPort<Pose2D>("a", Pose2D{1, 2}, "a value"),
+            InputPort<Pose2D>("b", "3,4", "text, converted at load"),
+            InputPort<Pose2D>("c", "{point}", "blackboard entry point"),
+            InputPort<Pose2D>("d", "{=}", "blackboard entry d"),
+            InputPort<Color>("color", "BLUE", "an enum by name"), OutputPort<std::string>("out")};
+  }
+
+ protected:
+  NodeStatus Run() override {
+    std::string s;
+    for (const Pose2D* p : {&a_.Get(), &b_.Get(), &c_.Get(), &d_.Get()}) {
+      s += PortConverter<Pose2D>::ToString(*p) + " ";
+    }
+    out_.Set(s + std::to_string(static_cast<int>(color_.Get())));
+    return NodeStatus::kSuccess;
+  }
+
+ private:
+  Input<Pose2D> a_, b_, c_, d_;
+  Input<Color> color_;
+  Output<std::string> out_;
+};
+
 class CustomPortsTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -148,6 +180,7 @@ class CustomPortsTest : public ::testing::Test {
     ASSERT_TRUE(h.factory.Register<Paint>("Paint").ok());
     ASSERT_TRUE(h.factory.Register<Lists>("Lists").ok());
     ASSERT_TRUE(h.factory.Register<WrongHandle>("WrongHandle").ok());
+    ASSERT_TRUE(h.factory.Register<Defaults>("Defaults").ok());
     ASSERT_TRUE(h.factory
                     .RegisterScriptingEnums<Color>(
                         {{"RED", Color::kRed}, {"GREEN", Color::kGreen}, {"BLUE", Color::kBlue}})
@@ -171,6 +204,32 @@ TEST_F(CustomPortsTest, TheDefaultIsUsedWhenThePortIsNotSet) {
   EXPECT_EQ(tree->Tick(), S);
   EXPECT_EQ(*tree->blackboard().TryGet<double>("x"), 1.0);
   EXPECT_EQ(*tree->blackboard().TryGet<double>("y"), 2.0);
+}
+
+TEST_F(CustomPortsTest, DefaultsGivenAsTextBindLikeXmlAttributes) {
+  auto tree = h.Make(R"(<Defaults out="{out}"/>)");
+  ASSERT_TRUE(tree->blackboard().Set<Pose2D>("point", Pose2D{5, 6}).ok());
+  ASSERT_TRUE(tree->blackboard().Set<Pose2D>("d", Pose2D{7, 8}).ok());
+  EXPECT_EQ(tree->Tick(), S) << tree->error();
+  EXPECT_EQ(*tree->blackboard().TryGet<std::string>("out"), "1,2 3,4 5,6 7,8 2");
+  // The XML still wins over a default; the model shows the text.
+  auto given = h.Make(R"(<Defaults b="-1,-2" c="0,0" d="9,9" color="RED" out="{out}"/>)");
+  EXPECT_EQ(given->Tick(), S) << given->error();
+  EXPECT_EQ(*given->blackboard().TryGet<std::string>("out"), "1,2 -1,-2 0,0 9,9 0");
+  EXPECT_THAT(h.factory.TreeNodesModelXml(), HasSubstr(R"(name="c" type="btrl::bt::Pose2D" default="{point}")"));
+}
+
+TEST_F(CustomPortsTest, ABadDefaultTextIsALoadError) {
+  struct BadDefault : SyncActionNode {
+    explicit BadDefault(const NodeInit& init) : p_(init.Input<Pose2D>("p")) {}
+    static PortList ProvidedPorts() { return {InputPort<Pose2D>("p", "oops", "")}; }
+    NodeStatus Run() override { return NodeStatus::kSuccess; }
+    Input<Pose2D> p_;
+  };
+  ASSERT_TRUE(h.factory.Register<BadDefault>("BadDefault").ok());
+  auto tree = Load(R"(<BadDefault/>)");
+  ASSERT_FALSE(tree.ok());
+  EXPECT_THAT(tree.status().message(), HasSubstr("custom.xml:3: bad value for port 'p' of BadDefault"));
 }
 
 TEST_F(CustomPortsTest, ABadLiteralIsALoadErrorNamingFileLineAndTheConvertersReason) {

@@ -155,14 +155,19 @@ TEST(DocumentTest, SubTreePortDefaultsFromTheTreeNodesModel) {
 
 TEST(DocumentTest, ReservedAndMalformedTreeIdsAreRefused) {
   Harness h;
-  for (const char* id : {"Sequence", "SubTree", "root", "has space", "1abc", "a{b}"}) {
+  // BT.CPP's 4.8.4 rules: no blank, control character or < > & " ' / \ : * ? | . and not Root.
+  for (const char* id : {"Sequence", "SubTree", "root", "Root", "has space", "pick.v2", "a:b"}) {
     auto t = Tree::FromText(std::string("<root><BehaviorTree ID=\"") + id +
                                 "\"><AlwaysSuccess/></BehaviorTree></root>",
                             h.factory);
     EXPECT_FALSE(t.ok()) << id;
   }
-  EXPECT_TRUE(Tree::FromText("<root><BehaviorTree ID=\"pick-and-place.v2\"><AlwaysSuccess/>"
-                             "</BehaviorTree></root>", h.factory).ok());
+  for (const char* id : {"pick-and-place-v2", "1abc", "a{b}"}) {
+    EXPECT_TRUE(Tree::FromText(std::string("<root><BehaviorTree ID=\"") + id +
+                                   "\"><AlwaysSuccess/></BehaviorTree></root>",
+                               h.factory).ok())
+        << id;
+  }
 }
 
 }  // namespace

@@ -52,6 +52,15 @@ class Exporter {
     }
     if (options_.theta.empty()) {
       WriteModel(doc);
+      // BT.CPP refuses a <SubTree> that does not remap a port its model declares without a
+      // default; a SubTree's learnable entries default to the root entry the policy node writes.
+      for (XMLElement* port : learnable_ports_) {
+        const char* sub = port->Parent()->ToElement()->Attribute("ID");
+        if (port->Attribute("default") == nullptr && sub != nullptr &&
+            sub != tree_.main_tree_id()) {
+          port->SetAttribute("default", ("{@" + std::string(port->Attribute("name")) + "}").c_str());
+        }
+      }
     } else {
       for (tinyxml2::XMLElement* port : learnable_ports_) port->Parent()->DeleteChild(port);
     }
@@ -158,6 +167,10 @@ class Exporter {
         XMLElement* port = doc->NewElement("input_port");
         port->SetAttribute("name", key.c_str());
         port->SetAttribute("type", "double");
+        if (tree_id != tree_.main_tree_id()) {
+          // As above: read the root entry unless the <SubTree> remaps the port.
+          port->SetAttribute("default", ("{@" + key + "}").c_str());
+        }
         port->SetText(bounds.c_str());
         sub->InsertEndChild(port);
       }

@@ -98,6 +98,25 @@ TEST(ExportTest, TheShorthandBecomesDeclaredEntries) {
   ExpectSameSpace((*before)->parameter_space(), (*after)->parameter_space());
 }
 
+// Stock BT.CPP refuses a <SubTree> that leaves a model port without default unmapped, so a
+// SubTree's learnable entries get the root entry (which the policy node writes) as default.
+TEST(ExportTest, ASubTreesLearnableEntriesDefaultToTheRootEntry) {
+  const Factory f = TaskFactory();
+  const std::string xml = R"xml(<root BTCPP_format="4" main_tree_to_execute="M">
+  <BehaviorTree ID="M"><Sequence><MoveRelative dx="learn(0, 1)" dz="0"/><SubTree ID="S"/></Sequence></BehaviorTree>
+  <BehaviorTree ID="S"><MoveRelative dx="learn(-1, 1)" dz="learn(0, 0.5)"/></BehaviorTree>
+</root>)xml";
+  auto out = ExportForBehaviorTreeCpp(xml, f, "sub");
+  ASSERT_TRUE(out.ok()) << out.status();
+  EXPECT_THAT(*out, HasSubstr(R"(<input_port name="theta_2_dx" type="double" default="{@theta_2_dx}">learn(-1, 1))"));
+  EXPECT_THAT(*out, HasSubstr(R"(<input_port name="theta_1_dx" type="double">learn(0, 1))"))
+      << "the main tree's entries need no default";
+  auto before = Tree::FromText(xml, f);
+  auto after = Tree::FromText(*out, f);
+  ASSERT_TRUE(before.ok() && after.ok()) << after.status();
+  ExpectSameSpace((*before)->parameter_space(), (*after)->parameter_space());
+}
+
 TEST(ExportTest, ThetaModeWritesClampedLiterals) {
   const Factory f = TaskFactory();
   const std::string xml = DeployTree("obstacle2d_k3.xml");

@@ -106,7 +106,9 @@ std::string Factory::TreeNodesModelXml() const {
       tinyxml2::XMLElement* port = doc.NewElement(tag.c_str());
       port->SetAttribute("name", p.name().c_str());
       port->SetAttribute("type", p.type_name().c_str());
-      if (p.default_value() != nullptr) {
+      if (p.default_text() != nullptr) {
+        port->SetAttribute("default", p.default_text()->c_str());
+      } else if (p.default_value() != nullptr) {
         port->SetAttribute("default", FormatPortValue(*p.default_value()).c_str());
       }
       if (!p.description().empty()) port->SetText(p.description().c_str());

@@ -257,5 +257,53 @@ TEST_F(HooksTest, NumbersParameterizedActionsInPreOrderAcrossSubTrees) {
   EXPECT_THAT(selects, ElementsAre("select 1", "select 2", "select 3", "select 4"));
 }
 
+// learn(lo, hi) works on actions under every v4 control node and decorator, with scripted pre- and
+// post-conditions on them, under script-driven nodes, and inside SubTrees: each action is a
+// ParameterizedAction, asked for its theta when it starts.
+TEST_F(HooksTest, LearnableActionsWorkUnderEveryV4NodeWithConditionsAndInSubTrees) {
+  auto tree = Tree::FromText(R"xml(<root BTCPP_format="4" main_tree_to_execute="MainTree">
+  <BehaviorTree ID="MainTree">
+    <Sequence>
+      <Script code="go := true; mode := 'a'"/>
+      <AsyncSequence><Move name="m1" dx="learn(0, 1)" dz="0" _post="moved := 1"/></AsyncSequence>
+      <ParallelAll><Move name="m2" dx="learn(0, 1)" dz="0"/></ParallelAll>
+      <IfThenElse><ScriptCondition code="go"/><Move name="m3" dx="learn(0, 1)" dz="0"/></IfThenElse>
+      <TryCatch><Move name="m4" dx="learn(0, 1)" dz="0"/><AlwaysSuccess/></TryCatch>
+      <Switch2 variable="{mode}" case_1="a" case_2="b">
+        <Move name="m5" dx="learn(0, 1)" dz="0"/><AlwaysFailure/><AlwaysFailure/>
+      </Switch2>
+      <RunOnce><Move name="m6" dx="learn(0, 1)" dz="0"/></RunOnce>
+      <Precondition if="go &amp;&amp; moved == 1" else="FAILURE"><Move name="m7" dx="learn(0, 1)" dz="0"/></Precondition>
+      <LoopDouble queue="0.5" value="{v}"><Move name="m8" dx="learn(0, 1)" dz="{v}"/></LoopDouble>
+      <Move name="skipped" dx="learn(0, 1)" dz="0" _skipIf="go"/>
+      <SubTree ID="Guarded" name="guarded"/>
+      <Move name="m10" dx="learn(0, 1)" dz="0" _failureIf="!go" _onSuccess="done := true"/>
+    </Sequence>
+  </BehaviorTree>
+  <BehaviorTree ID="Guarded">
+    <ReactiveSequence><ScriptCondition code="true"/><Move name="m9" dx="learn(0, 1)" dz="0"/></ReactiveSequence>
+  </BehaviorTree>
+</root>)xml", h_.factory);
+  ASSERT_TRUE(tree.ok()) << tree.status();
+  ASSERT_EQ((*tree)->parameter_space().size(), 11);
+  for (int k = 1; k <= 11; ++k) source_.Push({k / 100.0});
+  auto inst = (*tree)->Instantiate({.host = &h_.host, .params = &source_});
+  ASSERT_TRUE(inst.ok()) << inst.status();
+  NodeStatus s = R;
+  for (int i = 0; i < 20 && s == R; ++i) s = (*inst)->Tick();
+  EXPECT_EQ(s, S) << (*inst)->error();
+  std::vector<std::string> starts;
+  for (const std::string& line : h_.host.TakeLog()) {
+    if (line.find(":start") != std::string::npos) starts.push_back(line);
+  }
+  // The skipped action is never asked (so it takes no theta); the others get theirs in order.
+  EXPECT_THAT(starts, ElementsAre("m1:start dx=0.01 dz=0", "m2:start dx=0.02 dz=0",
+                                  "m3:start dx=0.03 dz=0", "m4:start dx=0.04 dz=0",
+                                  "m5:start dx=0.05 dz=0", "m6:start dx=0.06 dz=0",
+                                  "m7:start dx=0.07 dz=0", "m8:start dx=0.08 dz=0.5",
+                                  "m9:start dx=0.09 dz=0", "m10:start dx=0.1 dz=0"));
+  EXPECT_EQ(*(*inst)->blackboard().TryGet<bool>("done"), true);
+}
+
 }  // namespace
 }  // namespace btrl::bt

@@ -8,12 +8,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <span>
 #include <unistd.h>
 
 #include "core/bt/btlog_logger.h"
 #include "core/bt/parameter_source.h"
+#include "core/bt/testing/extension_fakes.h"
 #include "core/bt/testing/fake_nodes.h"
 #include "core/bt/text_logger.h"
 #include "core/bt/tree.h"
@@ -204,6 +206,42 @@ TEST(BtlogLoggerTest, WritesTheFileLogger2LayoutAndReadsBack) {
                                    "1500:4:SUCCESS",  // Move succeeds in OnStart
                                    "1500:2:IDLE", "1500:4:IDLE", "1500:1:SUCCESS",
                                    "1500:1:IDLE"));
+}
+
+// BT.CPP's FileLogger2 embeds the tree with each port's remapping string as written, so an enum
+// port given by name shows the name; a port left to its default shows the default's text (BT.CPP's
+// toStr of an enum is its number, as btrl's).
+TEST(BtlogLoggerTest, TheTreeXmlShowsAnEnumPortByTheNameWritten) {
+  Harness h;
+  ASSERT_TRUE(testing::RegisterExtensionFakes(h.factory).ok());
+  auto tree = Tree::FromText(R"(<root BTCPP_format="4">
+  <BehaviorTree ID="Main">
+    <Sequence>
+      <GoToPose name="slow" goal="1,2" mode="SLOW"/>
+      <GoToPose name="dflt" goal="3,4"/>
+    </Sequence>
+  </BehaviorTree>
+</root>)", h.factory, "enum.xml");
+  ASSERT_TRUE(tree.ok()) << tree.status();
+  const std::string path = TempPath("enum.btlog");
+  auto log = BtlogLogger::Open(path, **tree, {});
+  ASSERT_TRUE(log.ok()) << log.status();
+  ASSERT_TRUE((*log)->Close().ok());
+  auto parsed = ParseBtlog(ReadAll(path));
+  std::remove(path.c_str());
+  ASSERT_TRUE(parsed.ok()) << parsed.status();
+  tinyxml2::XMLDocument doc;
+  ASSERT_EQ(doc.Parse(parsed->xml.c_str()), tinyxml2::XML_SUCCESS) << parsed->xml;
+  std::map<std::string, std::string> mode;
+  std::vector<const tinyxml2::XMLElement*> todo = {doc.RootElement()};
+  while (!todo.empty()) {
+    const tinyxml2::XMLElement* e = todo.back();
+    todo.pop_back();
+    if (std::string_view(e->Name()) == "GoToPose") mode[e->Attribute("name")] = e->Attribute("mode");
+    for (auto* c = e->FirstChildElement(); c != nullptr; c = c->NextSiblingElement()) todo.push_back(c);
+  }
+  EXPECT_EQ(mode["slow"], "SLOW") << parsed->xml;
+  EXPECT_EQ(mode["dflt"], "1") << parsed->xml;
 }
 
 TEST(BtlogLoggerTest, RefusesAnotherExtensionAndAnUnwritablePath) {

@@ -224,6 +224,11 @@ Status ValidatePortList(const PortList& ports) {
     if (!seen.insert(p.name()).second) {
       return InvalidArgumentError("port \"" + p.name() + "\" is declared twice");
     }
+    if (p.default_text() != nullptr &&
+        (p.direction() != PortDirection::kInput || p.default_value() != nullptr)) {
+      return InvalidArgumentError("port \"" + p.name() +
+                                  "\": only input ports may have a default, and only one");
+    }
     if (p.default_value() != nullptr &&
         (p.direction() != PortDirection::kInput ||
          !(ValueTypeOfValue(*p.default_value()) == p.value_type()))) {

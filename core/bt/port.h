@@ -184,6 +184,14 @@ class PortInfo {
   const PortValue* default_value() const {
     return default_value_ ? &*default_value_ : nullptr;
   }
+  // A default given as XML text (BT.CPP's InputPort<T>(name, "text", description)), bound as if
+  // the XML wrote it: "{key}" reads blackboard entry key, "{=}" the entry named like the port, any
+  // other text is converted to the port's type when the tree loads. nullptr when there is none.
+  const std::string* default_text() const { return default_text_ ? &*default_text_ : nullptr; }
+  PortInfo& set_default_text(std::string text) {
+    default_text_ = std::move(text);
+    return *this;
+  }
   bool reads() const { return direction_ != PortDirection::kOutput; }
   bool writes() const { return direction_ != PortDirection::kInput; }
 
@@ -194,6 +202,7 @@ class PortInfo {
   const CustomType* custom_;
   std::string description_;
   std::optional<PortValue> default_value_;
+  std::optional<std::string> default_text_;
 };
 
 using PortList = std::vector<PortInfo>;
@@ -201,6 +210,7 @@ using PortList = std::vector<PortInfo>;
 // Declarations for ProvidedPorts(), as in BT.CPP:
 //   InputPort<double>("dx", "relative x motion [m]")        required input
 //   InputPort<double>("speed", 0.1, "default 0.1")          input with a default
+//   InputPort<Pose>("goal", "{goal}", "default: entry goal") input with a default as XML text
 //   OutputPort<double>("x_contact", "x at contact [m]")     output (may be left unconnected)
 //   BidirectionalPort<int>("counter", "read and written")   must be a blackboard reference
 template <PortValueType T>
@@ -213,6 +223,16 @@ template <PortValueType T>
 PortInfo InputPort(std::string name, const T& default_value, std::string description) {
   return PortInfo(std::move(name), PortDirection::kInput, PortTypeOf<T>::value,
                   std::move(description), MakePortValue<T>(default_value), CustomTypeFor<T>());
+}
+
+// The default as text (a string literal): "{key}" / "{=}" name a blackboard entry, other text is
+// converted like an attribute ("5,6" for a custom type, "FAST" for an enum), as in BT.CPP.
+template <PortValueType T, size_t N>
+PortInfo InputPort(std::string name, const char (&default_text)[N], std::string description) {
+  PortInfo p(std::move(name), PortDirection::kInput, PortTypeOf<T>::value, std::move(description),
+             std::nullopt, CustomTypeFor<T>());
+  p.set_default_text(default_text);
+  return p;
 }
 
 template <PortValueType T>

@@ -274,6 +274,126 @@ TEST_F(TreeCompilerTest, LearnCannotBePassedThroughASubTree) {
 </root>)xml", 2, "learn() cannot be passed through a SubTree");
 }
 
+// What BehaviorTree.CPP 4.x's XML parser refuses (VerifyXML, loadSubtreeModel, createNodeFromXML,
+// recursivelyCreateSubtree and the 4.8.4 name rules), btrl refuses with the element's line.
+TEST_F(TreeCompilerTest, RefusesASecondTreeNodesModel) {
+  ExpectError(R"(<root BTCPP_format="4">
+<BehaviorTree ID="M"><AlwaysSuccess/></BehaviorTree>
+<TreeNodesModel/>
+<TreeNodesModel/>
+</root>)", 4, "a second <TreeNodesModel> (the first is at line 3)");
+}
+
+TEST_F(TreeCompilerTest, RefusesBadSubTreeModels) {
+  const auto doc = [](const std::string& model) {
+    return "<root BTCPP_format=\"4\">\n<BehaviorTree ID=\"M\"><AlwaysSuccess/></BehaviorTree>\n"
+           "<TreeNodesModel>\n" + model + "\n</TreeNodesModel>\n</root>";
+  };
+  ExpectError(doc("<SubTree><input_port name=\"a\"/></SubTree>"), 4, "needs an ID attribute");
+  ExpectError(doc("<SubTree ID=\"M\">\n<input_port default=\"1\"/></SubTree>"), 5,
+              "<input_port> of the SubTree model \"M\" needs a name attribute");
+  for (const char* bad : {"1st", "name", "ID", "_autoremap", "_skipIf", "a.b", "a b", "a/b"}) {
+    ExpectError(doc(std::string("<SubTree ID=\"M\"><output_port name=\"") + bad + "\"/></SubTree>"),
+                4, "not a valid port name");
+  }
+  ExpectError(doc("<SubTree ID=\"M\">\n<input_port name=\"a\"/>\n<inout_port name=\"a\"/></SubTree>"),
+              6, "port \"a\" is declared twice in the SubTree model \"M\" (also at line 5)");
+  // Groot2's metadata and a well-formed model load.
+  auto ok = Load(doc("<SubTree ID=\"M\"><input_port name=\"goal-2\" default=\"3\"/>"
+                     "<MetadataFields/></SubTree><Action ID=\"Move\"/>"));
+  EXPECT_TRUE(ok.ok()) << ok.status();
+}
+
+TEST_F(TreeCompilerTest, AnAnonymousTreeMustBeAloneInItsDocument) {
+  ExpectError(R"(<root BTCPP_format="4" main_tree_to_execute="A">
+<BehaviorTree ID="A"><AlwaysSuccess/></BehaviorTree>
+<BehaviorTree><AlwaysFailure/></BehaviorTree>
+</root>)", 3, "needs an ID attribute");
+  // Beside a TreeNodesModel it is still the main tree.
+  auto ok = Load(R"(<root BTCPP_format="4"><BehaviorTree><AlwaysSuccess/></BehaviorTree>
+<TreeNodesModel><Action ID="Move"/></TreeNodesModel></root>)");
+  ASSERT_TRUE(ok.ok()) << ok.status();
+  EXPECT_EQ((*ok)->main_tree_id(), "BehaviorTree_0");
+}
+
+TEST_F(TreeCompilerTest, TreeIdsFollowBtCppNameRules) {
+  ExpectError("<root>\n<BehaviorTree ID=\"Count\"><AlwaysSuccess/></BehaviorTree>\n</root>", 2,
+              "is the ID of a registered node");
+  ExpectError("<root>\n<BehaviorTree ID=\"Root\"><AlwaysSuccess/></BehaviorTree>\n</root>", 2,
+              "is reserved");
+  for (const char* bad : {"nav.main", "a:b", "a*", "x|y", "p/q", "a\tb"}) {
+    ExpectError(std::string("<root>\n<BehaviorTree ID=\"") + bad +
+                    "\"><AlwaysSuccess/></BehaviorTree>\n</root>",
+                2, "is malformed");
+  }
+  for (const char* good : {"Navigate_Main", "pick-and-place", "2nd_try", "Fahrt_\xc3\xbc"}) {
+    auto t = Load(std::string("<root><BehaviorTree ID=\"") + good +
+                  "\"><AlwaysSuccess/></BehaviorTree></root>");
+    EXPECT_TRUE(t.ok()) << good << ": " << t.status();
+  }
+}
+
+TEST_F(TreeCompilerTest, OnlyGenericTagsTakeAnIdAttribute) {
+  ExpectError(MainTree(R"(<Sequence ID="Sequence"><AlwaysSuccess/></Sequence>)"), 3,
+              "<Sequence ID=\"Sequence\">: the ID attribute is allowed only on");
+  ExpectError(MainTree(R"(<AlwaysSuccess ID="x"/>)"), 3, "the ID attribute is allowed only on");
+}
+
+TEST_F(TreeCompilerTest, ASubTreeModelPortWithoutDefaultMustBeRemapped) {
+  const std::string doc = R"(<root BTCPP_format="4" main_tree_to_execute="M">
+<BehaviorTree ID="M">
+  <SubTree ID="Sub" %ATTRS%/>
+</BehaviorTree>
+<BehaviorTree ID="Sub"><Move dx="{x}" dz="{z}"/></BehaviorTree>
+<TreeNodesModel>
+  <SubTree ID="Sub"><input_port name="x"/><input_port name="z" default="0.5"/></SubTree>
+</TreeNodesModel>
+</root>)";
+  const auto with = [&](const std::string& attrs) {
+    std::string d = doc;
+    d.replace(d.find("%ATTRS%"), 7, attrs);
+    return d;
+  };
+  ExpectError(with(""), 3, "does not remap port 'x', which the tree's <TreeNodesModel> model "
+                           "declares without a default");
+  EXPECT_TRUE(Load(with("x=\"0.25\"")).ok());
+  EXPECT_TRUE(Load(with("x=\"{x}\" z=\"{z}\"")).ok());
+  auto auto_remapped = Load(with("_autoremap=\"true\""));
+  EXPECT_TRUE(auto_remapped.ok()) << auto_remapped.status();
+}
+
+TEST_F(TreeCompilerTest, TwoSubTreesOfATreeMayNotShareAName) {
+  const std::string doc = R"(<root BTCPP_format="4" main_tree_to_execute="M">
+<BehaviorTree ID="M">
+  <Sequence>
+    <SubTree ID="Leaf" name="%A%"/>
+    <Fallback>
+      <SubTree ID="Leaf" name="%B%"/>
+    </Fallback>
+    <SubTree ID="Mid" name="m1"/>
+    <SubTree ID="Mid" name="m2"/>
+    <SubTree ID="Leaf"/>
+    <SubTree ID="Leaf"/>
+  </Sequence>
+</BehaviorTree>
+<BehaviorTree ID="Mid"><SubTree ID="Leaf" name="inner"/></BehaviorTree>
+<BehaviorTree ID="Leaf"><AlwaysSuccess/></BehaviorTree>
+</root>)";
+  const auto names = [&](const std::string& a, const std::string& b) {
+    std::string d = doc;
+    d.replace(d.find("%A%"), 3, a);
+    d.replace(d.find("%B%"), 3, b);
+    return d;
+  };
+  // Even under different parents; "m1/inner" and "m2/inner" differ, unnamed ones never clash.
+  ExpectError(names("left", "left"), 6,
+              "two SubTree instances named \"left\" in tree \"M\" (the other at line 4)");
+  auto ok = Load(names("left", "right"));
+  EXPECT_TRUE(ok.ok()) << ok.status();
+  // An empty name gives the main tree's own path.
+  ExpectError(names("", "right"), 4, "two SubTree instances named \"\"");
+}
+
 TEST_F(TreeCompilerTest, FromFileReportsAMissingFile) {
   auto tree = Tree::FromFile("/nonexistent/tree.xml", factory_);
   ASSERT_FALSE(tree.ok());

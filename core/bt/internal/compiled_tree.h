@@ -83,7 +83,9 @@ struct PortBinding {
   enum class Kind : uint8_t { kUnconnected, kLiteral, kLearnable, kBlackboard };
   Kind kind = Kind::kUnconnected;
   int index = -1;   // into CompiledTree::literals, the instance's learnable values, or slots
-  std::string key;  // kBlackboard: the key as written in the XML (for messages)
+  // As written in the XML: kBlackboard: the key (for messages); kLiteral: the value's text (so
+  // loggers show an enum port's "RED" as BT.CPP's do, not 0); "" for a port's default value.
+  std::string key;
 };
 
 struct CompiledNode {

@@ -212,6 +212,9 @@ Status PortBinder::BindNode(CompiledNode* node, const std::vector<XmlAttr>& attr
     }
     if (attr != nullptr) {
       BTRL_RETURN_IF_ERROR(BindValue(node, k, attr->value, scope, &components));
+    } else if (p.default_text() != nullptr) {
+      // As if the XML wrote it (BT.CPP binds a port's default string the same way).
+      BTRL_RETURN_IF_ERROR(BindValue(node, k, *p.default_text(), scope, &components));
     } else if (p.default_value() != nullptr) {
       out_->literals.push_back(*p.default_value());
       node->bindings[k] = {PortBinding::Kind::kLiteral,
@@ -265,8 +268,9 @@ Status PortBinder::BindValue(CompiledNode* node, size_t port, std::string_view v
   auto v = ParsePortValue(p.value_type(), value, &out_->enums);
   if (!v.ok()) return Error(node->line, "bad value for " + user + ": " + v.status().message());
   out_->literals.push_back(std::move(v).value());
+  // The text is kept as written: an enum port reads "RED", and loggers show "RED", not 0.
   node->bindings[port] = {PortBinding::Kind::kLiteral,
-                          static_cast<int>(out_->literals.size()) - 1, {}};
+                          static_cast<int>(out_->literals.size()) - 1, std::string(value)};
   return Status::Ok();
 }
 

@@ -56,17 +56,29 @@ std::vector<XmlAttr> ReadAttributes(const XMLElement* e) {
   return out;
 }
 
-// Tree IDs: an identifier, also allowing '-' and '.' (file-like names BT.CPP users write).
-bool IsValidTreeId(std::string_view id) {
-  if (id.empty()) return false;
-  const char f = id.front();
-  if (!((f >= 'a' && f <= 'z') || (f >= 'A' && f <= 'Z') || f == '_')) return false;
-  for (char c : id) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-                    c == '_' || c == '-' || c == '.';
-    if (!ok) return false;
+// BT.CPP (4.8.4 and later) names: no blank or control character and none of < > & " ' / \ : * ?
+// | . (a tree or node ID must also be non-empty and not "Root"/"root").
+bool HasForbiddenNameChar(std::string_view name) {
+  for (char ch : name) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c <= 0x20 || c == 0x7f) return true;
+    if (std::string_view("<>&\"'/\\:*?|.").find(ch) != std::string_view::npos) return true;
   }
-  return true;
+  return false;
+}
+
+bool IsValidTreeId(std::string_view id) { return !id.empty() && !HasForbiddenNameChar(id); }
+
+// A port of a TreeNodesModel <SubTree> model, as BT.CPP validates it: a valid name, not starting
+// with a digit, and not one of the attributes the SubTree element itself reads.
+bool IsValidModelPortName(std::string_view name) {
+  static constexpr std::string_view kReserved[] = {
+      "name",      "ID",     "_autoremap", "_failureIf", "_successIf", "_skipIf",
+      "_while",    "_onHalted", "_onFailure", "_onSuccess", "_post"};
+  if (name.empty() || HasForbiddenNameChar(name) || (name.front() >= '0' && name.front() <= '9')) {
+    return false;
+  }
+  return std::find(std::begin(kReserved), std::end(kReserved), name) == std::end(kReserved);
 }
 
 std::string Join(const std::vector<std::string>& ids, const char* separator) {
@@ -193,20 +205,61 @@ Status TreeCompiler::LoadDocument(std::string text, const std::string& source, b
     doc_mains_[doc_index] = main;
   }
   std::vector<std::string> defined;
+  int models_line = 0;  // line of the document's <TreeNodesModel>, 0: none yet
+  // BT.CPP's VerifyXML requires an ID on a <BehaviorTree> that is not alone in its document.
+  // (BT.CPP counts every child of <root>; btrl lets a <TreeNodesModel> sit beside an anonymous
+  // tree, since it defines no tree.)
+  int tree_siblings = 0;
+  for (const XMLElement* e = root->FirstChildElement(); e != nullptr; e = e->NextSiblingElement()) {
+    const std::string_view tag = e->Name();
+    if (tag == "BehaviorTree" || tag == "include") ++tree_siblings;
+  }
   for (const XMLElement* e = root->FirstChildElement(); e != nullptr; e = e->NextSiblingElement()) {
     out_->compile_doc = doc_index;
     const std::string_view tag = e->Name();
     if (tag == "TreeNodesModel") {
+      // BT.CPP's VerifyXML: "Only a single node <TreeNodesModel> is supported".
+      if (models_line != 0) {
+        return Error(e->GetLineNum(), "a second <TreeNodesModel> (the first is at line " +
+                                          std::to_string(models_line) +
+                                          "): a document may have only one, as in BT.CPP");
+      }
+      models_line = e->GetLineNum();
       for (const XMLElement* m = e->FirstChildElement(); m != nullptr; m = m->NextSiblingElement()) {
         if (std::string_view(m->Name()) != "SubTree") continue;
         const char* id = m->Attribute("ID");
-        if (id == nullptr) continue;
+        if (id == nullptr || *id == '\0') {
+          return Error(m->GetLineNum(), "<SubTree> in <TreeNodesModel> needs an ID attribute "
+                                        "naming the tree it models");
+        }
         std::vector<ModelPort> ports;
         for (const XMLElement* p = m->FirstChildElement(); p != nullptr; p = p->NextSiblingElement()) {
+          const std::string_view port_tag = p->Name();
+          if (port_tag != "input_port" && port_tag != "output_port" && port_tag != "inout_port") {
+            continue;  // Groot2's <MetadataFields> and the like
+          }
           const char* name = p->Attribute("name");
-          if (name == nullptr) continue;
+          if (name == nullptr) {
+            return Error(p->GetLineNum(), "<" + std::string(port_tag) + "> of the SubTree model \"" +
+                                              id + "\" needs a name attribute");
+          }
+          if (!IsValidModelPortName(name)) {
+            return Error(p->GetLineNum(),
+                         "<" + std::string(port_tag) + " name=\"" + name + "\"> of the SubTree model \"" +
+                             id + "\": not a valid port name (no blanks or < > & \" ' / \\ : * ? | ., "
+                             "not starting with a digit, not name, ID or an _attribute)");
+          }
+          for (const ModelPort& q : ports) {
+            if (q.name == name) {
+              return Error(p->GetLineNum(), "port \"" + std::string(name) +
+                                                "\" is declared twice in the SubTree model \"" + id +
+                                                "\" (also at line " + std::to_string(q.line) +
+                                                "): which declaration holds is ambiguous");
+            }
+          }
           ModelPort port;
           port.name = name;
+          port.line = p->GetLineNum();
           if (const char* d = p->Attribute("default"); d != nullptr) {
             port.default_value = d;
             port.has_default = true;
@@ -215,7 +268,10 @@ Status TreeCompiler::LoadDocument(std::string text, const std::string& source, b
           // loadable form of learnable ports; see tree.h).
           if (const char* text = p->GetText(); text != nullptr) {
             const std::string_view t = Trim(text);
-            if (t.substr(0, 6) == "learn(") learnable_[id][name] = std::string(t);
+            if (t.substr(0, 6) == "learn(") {
+              learnable_[id][name] = std::string(t);
+              port.learnable = true;
+            }
           }
           ports.push_back(std::move(port));
         }
@@ -272,14 +328,24 @@ Status TreeCompiler::LoadDocument(std::string text, const std::string& source, b
       if (id.empty()) return Error(e->GetLineNum(), "<BehaviorTree ID=\"\">: the ID is empty");
       if (!IsValidTreeId(id)) {
         return Error(e->GetLineNum(), "BehaviorTree ID \"" + id +
-                                          "\" is malformed: use letters, digits, '_', '-' and "
-                                          "'.', starting with a letter or '_'");
+                                          "\" is malformed: BT.CPP tree IDs contain no blank, "
+                                          "control character or any of < > & \" ' / \\ : * ? | .");
       }
-      if (IsReservedId(id)) {
+      if (IsReservedId(id) || id == "Root") {
         return Error(e->GetLineNum(), "BehaviorTree ID \"" + id +
                                           "\" is reserved (a built-in node or an XML keyword)");
       }
+      if (factory_.Find(id) != nullptr) {
+        return Error(e->GetLineNum(), "BehaviorTree ID \"" + id +
+                                          "\" is the ID of a registered node: BT.CPP refuses a tree "
+                                          "named like a node type");
+      }
     } else {
+      if (tree_siblings > 1) {
+        return Error(e->GetLineNum(), "this <BehaviorTree> needs an ID attribute: the document "
+                                      "has other trees or includes (BT.CPP names only a lone "
+                                      "tree for you)");
+      }
       // BT.CPP names an anonymous tree "BehaviorTree_<n>"; alone in its document it is the main one.
       id = "BehaviorTree_" + std::to_string(anonymous_++);
     }
@@ -319,6 +385,8 @@ Status TreeCompiler::ExpandTree(const std::string& id) {
   out_->conditions.clear();
   binder_.Reset();
   subtree_stack_.assign(1, id);
+  subtree_instances_.assign(1, std::string());
+  subtree_instance_lines_.clear();
   const TreeDef& def = trees_.at(id);
   out_->compile_doc = def.doc;
   const XMLElement* top = def.element->FirstChildElement();
@@ -413,9 +481,11 @@ StatusOr<int32_t> TreeCompiler::Expand(const XMLElement* e, int scope, std::stri
     if (a.name == "name") {
       if (!a.value.empty()) node.name = std::string(a.value);
     } else if (a.name == "ID") {
-      if (!generic && a.value != tag) {
-        return Error(line, "ID=\"" + std::string(a.value) + "\" contradicts the tag <" +
-                               std::string(tag) + ">");
+      // BT.CPP: "Attribute [ID] is not allowed in <Sequence>" (only the generic tags take one).
+      if (!generic) {
+        return Error(line, "<" + std::string(tag) + " ID=\"" + std::string(a.value) +
+                               "\">: the ID attribute is allowed only on <Action>, <Condition>, "
+                               "<Control>, <Decorator> and <SubTree>");
       }
     } else if (a.name.front() == '_') {
       // _description, _uid, _fullpath (Groot), and the scripted conditions (below).
@@ -500,14 +570,41 @@ StatusOr<int32_t> TreeCompiler::ExpandSubTree(const XMLElement* e,
     }
   }
   // TreeNodesModel <SubTree> port defaults, for the ports this SubTree element does not remap.
+  // A model port without a default must be remapped (unless _autoremap), as BT.CPP requires;
+  // a learnable entry is exempt: btrl's policy writes it.
   if (auto model = subtree_models_.find(id); model != subtree_models_.end()) {
     for (const ModelPort& p : model->second) {
-      if (!p.has_default) continue;
       bool given = false;
       for (const XmlAttr& a : attrs) given = given || a.name == p.name;
-      if (!given) BTRL_RETURN_IF_ERROR(binder_.AddRemap(sub_scope, XmlAttr{p.name, p.default_value}, line));
+      if (given) continue;
+      if (p.has_default) {
+        BTRL_RETURN_IF_ERROR(binder_.AddRemap(sub_scope, XmlAttr{p.name, p.default_value}, line));
+      } else if (!autoremap && !p.learnable) {
+        return Error(line, "<SubTree ID=\"" + std::string(id) + "\"> does not remap port '" +
+                               p.name + "', which the tree's <TreeNodesModel> model declares "
+                               "without a default (remap it, give it a default, or set "
+                               "_autoremap=\"true\")");
+      }
     }
   }
+  // BT.CPP names each SubTree instance by its parent instance and its name attribute (else
+  // ID::uid) and refuses two instances with the same path ("Duplicate SubTree path detected"):
+  // two SubTrees of one tree may not share a name, even under different parents.
+  std::string instance = subtree_instances_.back().empty() ? "" : subtree_instances_.back() + "/";
+  if (const char* given_name = e->Attribute("name"); given_name != nullptr) {
+    instance += given_name;
+    if (instance.empty() || subtree_instance_lines_.count(instance) != 0) {
+      const int first = instance.empty() ? 0 : subtree_instance_lines_.at(instance);
+      return Error(line, "two SubTree instances named \"" + std::string(given_name) + "\" in tree \"" +
+                             subtree_stack_.back() + "\"" +
+                             (first > 0 ? " (the other at line " + std::to_string(first) + ")" : "") +
+                             ": give each SubTree a different name, or none (BT.CPP refuses "
+                             "duplicate SubTree paths)");
+    }
+  } else {
+    instance += std::string(id) + "::" + std::to_string(out_->nodes.size());
+  }
+  subtree_instance_lines_.emplace(instance, line);
 
   const int32_t index = static_cast<int32_t>(out_->nodes.size());
   out_->nodes.emplace_back();
@@ -525,10 +622,12 @@ StatusOr<int32_t> TreeCompiler::ExpandSubTree(const XMLElement* e,
   BTRL_RETURN_IF_ERROR(BindConditions(&out_->nodes[index], attrs, scope));
   const XMLElement* top = tree->second.element->FirstChildElement();
   subtree_stack_.push_back(id);
+  subtree_instances_.push_back(std::move(instance));
   const int saved_doc = out_->compile_doc;
   out_->compile_doc = tree->second.doc;
   auto child = Expand(top, sub_scope, path + "/" + Segment(top), depth + 1);
   out_->compile_doc = saved_doc;
+  subtree_instances_.pop_back();
   subtree_stack_.pop_back();
   if (!child.ok()) return child.status();
   out_->nodes[index].children.push_back(*child);

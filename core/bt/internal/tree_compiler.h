@@ -63,6 +63,8 @@ class TreeCompiler {
     std::string name;
     std::string default_value;
     bool has_default = false;
+    bool learnable = false;  // its description is learn(lo, hi)
+    int line = 0;
   };
 
   // Reads one document (and, recursively, its includes) into docs_ / trees_.
@@ -98,6 +100,10 @@ class TreeCompiler {
   // Tree ID -> blackboard key -> "learn(lo, hi)" (from the tree's TreeNodesModel model).
   std::map<std::string, std::map<std::string, std::string, std::less<>>, std::less<>> learnable_;
   std::vector<std::string> subtree_stack_;
+  // BT.CPP's SubTree instance paths ("" for the tree being expanded): the enclosing ones, and every
+  // one seen in this expansion with its line (two equal paths are refused).
+  std::vector<std::string> subtree_instances_;
+  std::map<std::string, int, std::less<>> subtree_instance_lines_;
   int anonymous_ = 0;
 };
 
