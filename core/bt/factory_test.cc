@@ -58,6 +58,18 @@ TEST(FactoryTest, RejectsDuplicateBuiltInKeywordAndMalformedIds) {
   EXPECT_EQ(f.RegisteredIds(), std::vector<std::string>{"Ping"});
 }
 
+// As BT.CPP's registerScriptingEnum: the same name again is fine with the same value, refused
+// with another one.
+TEST(FactoryTest, AScriptingEnumNameKeepsItsValue) {
+  Factory f;
+  ASSERT_TRUE(f.RegisterScriptingEnum("RED", 0).ok());
+  EXPECT_TRUE(f.RegisterScriptingEnum("RED", 0).ok());
+  const Status again = f.RegisterScriptingEnum("RED", 1);
+  EXPECT_EQ(again.code(), StatusCode::kAlreadyExists);
+  EXPECT_THAT(again.message(), HasSubstr("scripting enum \"RED\" is already registered as 0"));
+  EXPECT_FALSE(f.RegisterScriptingEnum("1st", 1).ok());
+}
+
 TEST(FactoryTest, ExportsAGrootTreeNodesModel) {
   Factory f;
   ASSERT_TRUE(testing::RegisterTaskDoubles(f).ok());
