@@ -7,7 +7,10 @@
                  The default of `btrl up` and of every test; nothing leaves the machine.
     btrl_net     several hosts: UDPv4 unicast between hosts, shared memory inside one
                  (the builtin transports). Discovery by multicast, or through a discovery server
-                 (deploy/dds/README.md).
+                 (--dds-discovery-server, deploy/dds/README.md).
+    btrl_udp     UDPv4 only, every interface, no shared memory: for "hosts" that share /dev/shm but
+                 not a network (network namespaces, containers with a shared /dev/shm), where
+                 shared memory would bypass the network; tests/multihost uses it.
 
   Endpoints (data_writer / data_reader):
     stream   the action request/reply stream of central inference: reliable, keep-all, 5 ms
@@ -31,6 +34,10 @@
         <transport_id>btrl_shm</transport_id>
         <type>SHM</type>
         <segment_size>8388608</segment_size>
+      </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>btrl_udp_any</transport_id>
+        <type>UDPv4</type>
       </transport_descriptor>
       <transport_descriptor>
         <transport_id>btrl_udp_loopback</transport_id>
@@ -59,6 +66,21 @@
 
     <participant profile_name="btrl_net">
       <rtps>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>5</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <participant profile_name="btrl_udp">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>btrl_udp_any</transport_id>
+        </userTransports>
         <builtin>
           <discovery_config>
             <leaseDuration><sec>5</sec></leaseDuration>

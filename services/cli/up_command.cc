@@ -100,7 +100,7 @@ int UpCommand(const std::vector<std::string>& args) {
                                              d.participant_profile};
   // With DDS-Security each child runs as its own identity of the sweep's PKI, issued here with
   // its role's permissions when the directory lacks it.
-  d = dds::WithSecurityFromEnvironment(d);
+  d = dds::WithDiscoveryFromEnvironment(dds::WithSecurityFromEnvironment(d));
   auto with_dds = [&](std::vector<std::string> a, const std::string& identity) {
     a.insert(a.end(), dds_args.begin(), dds_args.end());
     if (!d.profiles_file.empty()) {
@@ -108,6 +108,10 @@ int UpCommand(const std::vector<std::string>& args) {
       a.push_back(d.profiles_file);
     }
     if (!d.security_dir.empty()) a.insert(a.end(), {"--dds-security", d.security_dir, "--dds-identity", identity});
+    if (!d.discovery_servers.empty()) {
+      a.insert(a.end(), {"--dds-discovery-server", d.discovery_servers, "--dds-discovery-timeout",
+                         std::to_string(d.discovery_timeout_s)});
+    }
     return a;
   };
   std::vector<std::pair<std::string, pki::Role>> identities = {{"scheduler", pki::Role::kScheduler},

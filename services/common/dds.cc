@@ -1,7 +1,12 @@
 #include "services/common/dds.h"
 
+#include <arpa/inet.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastrtps/utils/IPLocator.h>
 
+#include <chrono>
+#include <condition_variable>
 #include <cstdlib>
 #include <mutex>
 
@@ -41,7 +46,77 @@ Status LoadProfiles(const std::string& file) {
   return Status::Ok();
 }
 
+// Answers whether one of the discovery servers (by GUID prefix) has been discovered; Fast DDS calls
+// it on its discovery thread.
+class ServerWatch final : public eprosima::fastdds::dds::DomainParticipantListener {
+ public:
+  explicit ServerWatch(std::vector<eprosima::fastrtps::rtps::GuidPrefix_t> servers) : servers_(std::move(servers)) {}
+
+  void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using Info = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+    if (info.status != Info::DISCOVERED_PARTICIPANT) return;
+    for (const auto& prefix : servers_) {
+      if (info.info.m_guid.guidPrefix != prefix) continue;
+      std::lock_guard<std::mutex> l(mu_);
+      answered_ = true;
+      cv_.notify_all();
+    }
+  }
+
+  bool WaitAnswered(double seconds) {
+    std::unique_lock<std::mutex> l(mu_);
+    return cv_.wait_for(l, std::chrono::duration<double>(seconds), [&] { return answered_; });
+  }
+
+ private:
+  const std::vector<eprosima::fastrtps::rtps::GuidPrefix_t> servers_;
+  std::mutex mu_;
+  std::condition_variable cv_;
+  bool answered_ = false;
+};
+
+std::string ServerList(const std::vector<DiscoveryServer>& servers) {
+  std::string s;
+  for (const DiscoveryServer& d : servers) s += (s.empty() ? "" : ", ") + d.ip + ":" + std::to_string(d.port);
+  return s;
+}
+
 }  // namespace
+
+StatusOr<std::vector<DiscoveryServer>> ParseDiscoveryServers(const std::string& list) {
+  std::vector<DiscoveryServer> out;
+  size_t begin = 0;
+  while (begin <= list.size()) {
+    size_t end = list.find(',', begin);
+    if (end == std::string::npos) end = list.size();
+    const std::string entry = list.substr(begin, end - begin);
+    const std::string what = "discovery server '" + entry + "' (entry " + std::to_string(out.size()) + " of '" + list +
+                             "'): expected IPv4:PORT, e.g. 10.0.0.1:11811";
+    const size_t colon = entry.rfind(':');
+    if (colon == std::string::npos) return InvalidArgumentError(what);
+    DiscoveryServer d;
+    d.id = static_cast<int>(out.size());
+    d.ip = entry.substr(0, colon);
+    const std::string port = entry.substr(colon + 1);
+    in_addr addr{};
+    if (inet_pton(AF_INET, d.ip.c_str(), &addr) != 1) return InvalidArgumentError(what + " (bad address)");
+    char* port_end = nullptr;
+    const long p = port.empty() ? -1 : std::strtol(port.c_str(), &port_end, 10);
+    if (p < 1 || p > 65535 || *port_end != '\0') return InvalidArgumentError(what + " (port must be 1..65535)");
+    d.port = static_cast<int>(p);
+    if (d.id > 255) return InvalidArgumentError("more than 256 discovery servers in '" + list + "'");
+    out.push_back(d);
+    begin = end + 1;
+  }
+  return out;
+}
+
+DdsOptions WithDiscoveryFromEnvironment(DdsOptions o) {
+  const char* v = std::getenv(kDiscoveryServerEnv);
+  if (o.discovery_servers.empty() && v != nullptr) o.discovery_servers = v;
+  return o;
+}
 
 int DomainFromEnvironment() {
   const char* env = std::getenv("BTRL_DDS_DOMAIN");
@@ -63,7 +138,7 @@ DdsOptions WithSecurityFromEnvironment(DdsOptions o) {
 }
 
 StatusOr<std::unique_ptr<Participant>> Participant::Create(const DdsOptions& given) {
-  const DdsOptions options = WithSecurityFromEnvironment(given);
+  const DdsOptions options = WithDiscoveryFromEnvironment(WithSecurityFromEnvironment(given));
   if (options.domain_id < 0 || options.domain_id > 232) {
     return InvalidArgumentError("DDS domain id must be in 0..232, got " + std::to_string(options.domain_id));
   }
@@ -73,7 +148,7 @@ StatusOr<std::unique_ptr<Participant>> Participant::Create(const DdsOptions& giv
   eprosima::fastdds::dds::DomainParticipantQos qos;
   if (f->get_participant_qos_from_profile(options.participant_profile, qos) != ReturnCode_t::RETCODE_OK) {
     return InvalidArgumentError("no DDS participant profile named '" + options.participant_profile +
-                                "' (deploy/dds/btrl_profiles.xml has btrl_local and btrl_net)");
+                                "' (deploy/dds/btrl_profiles.xml has btrl_local, btrl_net and btrl_udp)");
   }
   qos.name(options.name);
   const std::string& security_dir = options.security_dir;
@@ -85,13 +160,45 @@ StatusOr<std::unique_ptr<Participant>> Participant::Create(const DdsOptions& giv
     }
     BTRL_RETURN_IF_ERROR(EnableSecurity(security_dir, identity, &qos));
   }
-  p->participant_ = f->create_participant(options.domain_id, qos);
+  std::vector<DiscoveryServer> servers;
+  if (!options.discovery_servers.empty()) {
+    BTRL_ASSIGN_OR_RETURN(servers, ParseDiscoveryServers(options.discovery_servers));
+    if (!(options.discovery_timeout_s > 0)) {
+      return InvalidArgumentError("the discovery-server timeout must be > 0 seconds, got " +
+                                  std::to_string(options.discovery_timeout_s));
+    }
+    auto& discovery = qos.wire_protocol().builtin.discovery_config;
+    discovery.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
+    discovery.m_DiscoveryServers.clear();
+    std::vector<eprosima::fastrtps::rtps::GuidPrefix_t> prefixes;
+    for (const DiscoveryServer& d : servers) {
+      eprosima::fastdds::rtps::RemoteServerAttributes server;
+      eprosima::fastdds::rtps::get_server_client_default_guidPrefix(d.id, server.guidPrefix);
+      eprosima::fastrtps::rtps::Locator_t locator;  // UDPv4 by default
+      eprosima::fastrtps::rtps::IPLocator::setIPv4(locator, d.ip);
+      locator.port = static_cast<uint32_t>(d.port);
+      server.metatrafficUnicastLocatorList.push_back(locator);
+      discovery.m_DiscoveryServers.push_back(server);
+      prefixes.push_back(server.guidPrefix);
+    }
+    p->server_watch_ = std::make_unique<ServerWatch>(std::move(prefixes));
+  }
+  p->participant_ = f->create_participant(options.domain_id, qos, p->server_watch_.get(),
+                                          eprosima::fastdds::dds::StatusMask::none());
   if (p->participant_ == nullptr) {
     return UnavailableError("Fast DDS could not create a participant on domain " +
                             std::to_string(options.domain_id) + " with profile " + options.participant_profile +
                             (security_dir.empty() ? std::string()
                                                   : " and DDS-Security (run `btrl pki check " + security_dir + " " +
                                                         identity + "`)"));
+  }
+  if (p->server_watch_ != nullptr &&
+      !static_cast<ServerWatch*>(p->server_watch_.get())->WaitAnswered(options.discovery_timeout_s)) {
+    char secs[32];
+    std::snprintf(secs, sizeof(secs), "%g", options.discovery_timeout_s);
+    return UnavailableError("no DDS discovery server answered within " + std::string(secs) + " s at " +
+                            ServerList(servers) + " (is `fastdds discovery -i 0 -l " + servers[0].ip + " -p " +
+                            std::to_string(servers[0].port) + "` running there, and the UDP port reachable?)");
   }
   p->publisher_ = p->participant_->create_publisher(eprosima::fastdds::dds::PUBLISHER_QOS_DEFAULT);
   p->subscriber_ = p->participant_->create_subscriber(eprosima::fastdds::dds::SUBSCRIBER_QOS_DEFAULT);

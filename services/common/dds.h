@@ -4,6 +4,10 @@
 // hands each valid sample to the caller. No btrl logic here: services convert the generated types
 // (idl/dds/btrl.idl) to core structs and back.
 //
+// Discovery is multicast (SIMPLE) by default. With discovery servers (DdsOptions::discovery_servers,
+// deploy/dds/README.md) the participant is a Fast DDS CLIENT of `fastdds discovery` servers and
+// Create waits until one of them answers, failing with the addresses after discovery_timeout_s.
+//
 // Errors from Fast DDS (return codes, null entities) become Status values naming the topic and
 // profile; nothing throws across this header.
 //
@@ -14,6 +18,7 @@
 #pragma once
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -39,14 +44,36 @@ inline constexpr int kDefaultDomain = 73;
 
 struct DdsOptions {
   int domain_id = kDefaultDomain;
-  std::string participant_profile = "btrl_local";  // btrl_local (one host) | btrl_net
+  std::string participant_profile = "btrl_local";  // btrl_local (one host) | btrl_net | btrl_udp
   std::string profiles_file;  // empty: $BTRL_DDS_PROFILES, else the compiled-in profiles
   std::string name = "btrl";  // the participant's name, as other tools show it
   // DDS-Security (services/common/dds_security.h): a `btrl pki` directory and the identity in it.
   // Empty: $BTRL_DDS_SECURITY and $BTRL_DDS_IDENTITY; security is off when no directory is set.
   std::string security_dir;
   std::string security_identity;
+  // Fast DDS discovery servers, "IP:PORT[,IP:PORT...]" (IPv4): the k-th entry (from 0) is the server
+  // started as `fastdds discovery -i k -l IP -p PORT`, as in Fast DDS's $ROS_DISCOVERY_SERVER.
+  // Empty: $BTRL_DDS_DISCOVERY_SERVER; unset too: multicast discovery.
+  std::string discovery_servers;
+  // With discovery servers: seconds Create waits for one of them to answer before it fails.
+  double discovery_timeout_s = 10;
 };
+
+// The environment variable that names the discovery servers when DdsOptions doesn't.
+inline constexpr const char* kDiscoveryServerEnv = "BTRL_DDS_DISCOVERY_SERVER";
+
+// One discovery server: its position in the list is its `fastdds discovery -i` id.
+struct DiscoveryServer {
+  int id = 0;
+  std::string ip;  // dotted IPv4
+  int port = 0;    // UDP, 1..65535
+};
+
+// Parses "IP:PORT[,IP:PORT...]"; an error names the entry that is not an IPv4 address and port.
+StatusOr<std::vector<DiscoveryServer>> ParseDiscoveryServers(const std::string& list);
+
+// `o` with an empty discovery_servers taken from $BTRL_DDS_DISCOVERY_SERVER.
+DdsOptions WithDiscoveryFromEnvironment(DdsOptions o);
 
 // The domain id from $BTRL_DDS_DOMAIN, or kDefaultDomain.
 int DomainFromEnvironment();
@@ -139,6 +166,8 @@ class Participant {
   std::vector<eprosima::fastdds::dds::DataWriter*> writers_;
   std::vector<eprosima::fastdds::dds::DataReader*> readers_;
   std::vector<std::unique_ptr<eprosima::fastdds::dds::DataReaderListener>> listeners_;
+  // Watches for the discovery servers; outlives participant_ (deleted after it).
+  std::unique_ptr<eprosima::fastdds::dds::DomainParticipantListener> server_watch_;
 };
 
 template <typename T>

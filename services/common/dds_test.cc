@@ -1,7 +1,11 @@
 // The QoS profiles on a real Fast DDS participant pair (shared memory / loopback, own domain).
 #include "services/common/dds.h"
 
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastrtps/utils/IPLocator.h>
 #include <gtest/gtest.h>
+#include <stdlib.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -92,6 +96,125 @@ TEST(DdsProfilesTest, WeightsOfManyRunsAllArrive) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   EXPECT_EQ(seen.WaitFor(kRuns, 15), static_cast<size_t>(kRuns));
+}
+
+TEST(DiscoveryServersTest, ParsesAListOfAddressesWithTheirServerIds) {
+  auto servers = ParseDiscoveryServers("10.0.0.1:11811,192.168.5.20:14520");
+  ASSERT_TRUE(servers.ok()) << servers.status().message();
+  ASSERT_EQ(servers->size(), 2u);
+  EXPECT_EQ((*servers)[0].id, 0);
+  EXPECT_EQ((*servers)[0].ip, "10.0.0.1");
+  EXPECT_EQ((*servers)[0].port, 11811);
+  EXPECT_EQ((*servers)[1].id, 1);
+  EXPECT_EQ((*servers)[1].ip, "192.168.5.20");
+  EXPECT_EQ((*servers)[1].port, 14520);
+}
+
+TEST(DiscoveryServersTest, RefusesEntriesThatAreNotIpv4AndPortNamingThem) {
+  for (const char* bad : {"10.0.0.1", "10.0.0.1:", "10.0.0.1:0", "10.0.0.1:65536", "10.0.0.1:11811x",
+                          "server:11811", "10.0.0.300:11811", "10.0.0.1:11811,", ",10.0.0.1:11811"}) {
+    auto servers = ParseDiscoveryServers(bad);
+    ASSERT_FALSE(servers.ok()) << bad;
+    EXPECT_EQ(servers.status().code(), StatusCode::kInvalidArgument) << bad;
+    EXPECT_NE(servers.status().message().find("expected IPv4:PORT"), std::string::npos) << servers.status().message();
+  }
+  auto servers = ParseDiscoveryServers("10.0.0.1:11811,host:1");
+  ASSERT_FALSE(servers.ok());
+  EXPECT_NE(servers.status().message().find("'host:1' (entry 1"), std::string::npos) << servers.status().message();
+}
+
+TEST(DiscoveryServersTest, TheEnvironmentNamesTheServersOnlyWhenTheOptionsDoNot) {
+  setenv(kDiscoveryServerEnv, "10.1.1.1:11811", 1);
+  DdsOptions o;
+  EXPECT_EQ(WithDiscoveryFromEnvironment(o).discovery_servers, "10.1.1.1:11811");
+  o.discovery_servers = "10.2.2.2:11811";
+  EXPECT_EQ(WithDiscoveryFromEnvironment(o).discovery_servers, "10.2.2.2:11811");
+  unsetenv(kDiscoveryServerEnv);
+  EXPECT_EQ(WithDiscoveryFromEnvironment(DdsOptions()).discovery_servers, "");
+}
+
+// Domains 60..64 for the discovery-server cases (tests/multihost uses 65..79).
+DdsOptions ClientOptions(const char* name, int port) {
+  DdsOptions o;
+  o.domain_id = 60 + static_cast<int>(getpid() % 5);
+  o.name = name;
+  o.discovery_servers = "127.0.0.1:" + std::to_string(port);
+  o.discovery_timeout_s = 5;
+  return o;
+}
+int TestPort() { return 21000 + static_cast<int>(getpid() % 20000); }
+
+TEST(DiscoveryServersTest, AServerThatDoesNotAnswerFailsNamingItsAddressAfterTheTimeout) {
+  const int port = TestPort();  // nothing listens there
+  DdsOptions o = ClientOptions("lonely-client", port);
+  o.discovery_timeout_s = 1.5;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto p = Participant::Create(o);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_FALSE(p.ok());
+  EXPECT_EQ(p.status().code(), StatusCode::kUnavailable);
+  EXPECT_NE(p.status().message().find("no DDS discovery server answered within 1.5 s at 127.0.0.1:" +
+                                      std::to_string(port)),
+            std::string::npos)
+      << p.status().message();
+  EXPECT_GE(took, 1.4);
+  EXPECT_LT(took, 5.0);
+}
+
+// A SERVER participant like `fastdds discovery -i 0 -l 127.0.0.1 -p PORT`, made here so the test
+// needs no other process.
+class LocalServer {
+ public:
+  explicit LocalServer(int port) {
+    namespace fdds = eprosima::fastdds::dds;
+    fdds::DomainParticipantQos qos;
+    auto& discovery = qos.wire_protocol().builtin.discovery_config;
+    discovery.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::SERVER;
+    eprosima::fastdds::rtps::get_server_client_default_guidPrefix(0, qos.wire_protocol().prefix);
+    eprosima::fastrtps::rtps::Locator_t locator;
+    eprosima::fastrtps::rtps::IPLocator::setIPv4(locator, "127.0.0.1");
+    locator.port = static_cast<uint32_t>(port);
+    qos.wire_protocol().builtin.metatrafficUnicastLocatorList.push_back(locator);
+    server_ = fdds::DomainParticipantFactory::get_instance()->create_participant(0, qos);
+  }
+  ~LocalServer() {
+    if (server_ != nullptr) eprosima::fastdds::dds::DomainParticipantFactory::get_instance()->delete_participant(server_);
+  }
+  bool ok() const { return server_ != nullptr; }
+
+ private:
+  eprosima::fastdds::dds::DomainParticipant* server_ = nullptr;
+};
+
+TEST(DiscoveryServersTest, ClientsOfOneServerFindEachOtherAndExchangeData) {
+  const int port = TestPort() + 1;
+  LocalServer server(port);
+  ASSERT_TRUE(server.ok());
+  auto sub = Participant::Create(ClientOptions("ds-reader", port));
+  auto pub = Participant::Create(ClientOptions("ds-writer", port));
+  ASSERT_TRUE(sub.ok()) << sub.status().message();
+  ASSERT_TRUE(pub.ok()) << pub.status().message();
+  KeySet seen;
+  ASSERT_TRUE((*sub)->MakeReader<msg::WorkerStatusPubSubType>(
+                     topics::kWorkerStatus, "status",
+                     [&](const msg::WorkerStatus& s, const auto&) { seen.Add(s.worker_id().to_string()); })
+                  .ok());
+  auto w = (*pub)->MakeWriter<msg::WorkerStatusPubSubType>(topics::kWorkerStatus, "status");
+  ASSERT_TRUE(w.ok());
+  WaitMatched(*w);
+  msg::WorkerStatus s;
+  s.worker_id("through-the-server");
+  ASSERT_TRUE(w->Write(s));
+  EXPECT_EQ(seen.WaitFor(1, 10), 1u);
+}
+
+TEST(DiscoveryServersTest, ABadServerListIsRefusedBeforeAnythingIsCreated) {
+  DdsOptions o = ClientOptions("bad-list", 11811);
+  o.discovery_servers = "localhost:11811";
+  auto p = Participant::Create(o);
+  ASSERT_FALSE(p.ok());
+  EXPECT_EQ(p.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(p.status().message().find("'localhost:11811'"), std::string::npos) << p.status().message();
 }
 
 }  // namespace

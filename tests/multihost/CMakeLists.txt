@@ -1,0 +1,9 @@
+# Several hosts on one machine: network namespaces joined by veth links, discovery through a
+# Fast DDS discovery server, UDPv4 only (DDS domains 65..79). Needs root (ip netns); skips
+# (exit 77) where namespaces are not permitted.
+if(NOT BTRL_BUILD_TESTS)
+  return()
+endif()
+add_test(NAME netns_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_sweep.sh $<TARGET_FILE:btrl>)
+set_tests_properties(netns_sweep PROPERTIES LABELS "heavy" TIMEOUT 300 SKIP_RETURN_CODE 77
+  ENVIRONMENT "OPENBLAS_NUM_THREADS=1;OMP_NUM_THREADS=1")

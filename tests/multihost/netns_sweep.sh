@@ -1,0 +1,203 @@
+#!/usr/bin/env bash
+# A sweep across four "hosts" (Linux network namespaces joined by veth links to a bridge in a fifth,
+# "switch" namespace), as on a cluster without multicast:
+#   host s: `fastdds discovery` (the discovery server) + `btrl scheduler` + the `btrl sweep` client
+#   host l: `btrl learner`
+#   host a, host b: one `btrl worker` each
+# Every process uses the UDPv4-only profile btrl_udp and finds the others through the discovery
+# server ($BTRL_DDS_DISCOVERY_SERVER): the namespaces share /dev/shm, so shared memory would
+# bypass the links and prove nothing. Checks:
+#   1. a participant that cannot reach the discovery server fails with its address and a timeout;
+#   2. mid-sweep, host a's link is pulled (the switch side set down): host a's episodes stop (the
+#      link really carries its traffic) while host b's go on; the link comes back and host a is
+#      given work again (new episodes by its worker);
+#   3. the sweep finishes, and its curve and validation evaluation equal those of the same config
+#      run on one host (`btrl up` in one namespace, shared memory + loopback), max_policy_lag 0.
+# It prints both sweeps' wall times. Namespaces are named per pid and removed on exit, processes
+# are stopped by pid. Exit 77 (CTest's SKIP_RETURN_CODE) where network namespaces are not permitted.
+# DDS domains 65..79.
+# Usage: netns_sweep.sh path/to/btrl [--no-fault]   (--no-fault: no link pulled; for the bench)
+set -uo pipefail
+BTRL="$1"
+FAULT=1
+[ "${2:-}" = "--no-fault" ] && FAULT=0
+SKIP=77
+T=$(mktemp -d)
+P="btrl$$"                      # namespace prefix, unique per test process
+NETS=(s l a b)                  # the hosts
+ALL_NS=()
+PIDS=()
+fails=0
+pass() { echo "ok   $1"; }
+fail() { echo "FAIL $1"; fails=$((fails + 1)); }
+log() { echo "     $1"; }
+
+cleanup() {
+  for p in "${PIDS[@]}"; do kill -TERM "$p" 2>/dev/null; done
+  local deadline=$((SECONDS + 10))
+  for p in "${PIDS[@]}"; do
+    while kill -0 "$p" 2>/dev/null && [ $SECONDS -lt $deadline ]; do sleep 0.1; done
+    kill -KILL "$p" 2>/dev/null
+    wait "$p" 2>/dev/null
+  done
+  for ns in "${ALL_NS[@]}"; do
+    for p in $(ip netns pids "$ns" 2>/dev/null); do kill -KILL "$p" 2>/dev/null; done  # only ours live there
+    ip netns del "$ns" 2>/dev/null
+  done
+  rm -rf "$T"
+}
+trap cleanup EXIT
+trap 'exit 1' INT TERM
+
+skip() { echo "SKIP: $1"; exit $SKIP; }
+command -v ip >/dev/null || skip "iproute2 (ip) is not installed"
+command -v fastdds >/dev/null || { echo "FAIL fastdds (fastdds-tools) is not installed"; exit 1; }
+[ -x "$(dirname "$BTRL")/btrl-ml" ] || { echo "FAIL no btrl-ml beside $BTRL (build the btrl-ml target)"; exit 1; }
+if ! ip netns add "$P-probe" 2>"$T/probe.err"; then
+  skip "network namespaces are not permitted here: $(cat "$T/probe.err")"
+fi
+ip netns del "$P-probe"
+
+# The network: 10.77.0.0/24, host s at .1, l at .2, a at .3, b at .4; a bridge in $P-sw.
+SW="$P-sw"
+ip netns add "$SW" && ALL_NS+=("$SW") || { echo "FAIL ip netns add $SW"; exit 1; }
+ip -n "$SW" link add br0 type bridge && ip -n "$SW" link set br0 up || { echo "FAIL bridge"; exit 1; }
+i=1
+for h in "${NETS[@]}"; do
+  ns="$P-$h"
+  ip netns add "$ns" && ALL_NS+=("$ns") || { echo "FAIL ip netns add $ns"; exit 1; }
+  ip -n "$SW" link add "p$h" type veth peer name eth0 netns "$ns" &&
+    ip -n "$SW" link set "p$h" master br0 && ip -n "$SW" link set "p$h" up &&
+    ip -n "$ns" addr add "10.77.0.$i/24" dev eth0 && ip -n "$ns" link set eth0 up &&
+    ip -n "$ns" link set lo up || { echo "FAIL veth for host $h"; exit 1; }
+  i=$((i + 1))
+done
+ip netns add "$P-one" && ALL_NS+=("$P-one") && ip -n "$P-one" link set lo up || { echo "FAIL ip netns add $P-one"; exit 1; }
+SERVER=10.77.0.1:11811
+D=$((65 + $$ % 15))
+
+# ip netns exec "$P-HOST" "${ENV[@]}" CMD: CMD on host HOST with the service environment (exec, so
+# $! is CMD's own pid).
+ENV=(env OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 BTRL_DDS_DOMAIN=$D BTRL_DDS_DISCOVERY_SERVER=$SERVER)
+NET=(--dds-profile btrl_udp)
+
+cat >"$T/sweep.pbtxt" <<'CFG'
+name: "netns"
+task: "obstacle2d"
+methods: ["bt-sac"]
+num_contexts: [2, 3]
+num_seeds: 1
+base_seed: 5
+episodes: 120
+checkpoint_every: 40
+evaluation { eval_every: 40 num_validation: 4 }
+sac { batch_size: 32 learning_starts: 20 hidden: [32, 32] }
+CFG
+results() {
+  "$BTRL" sql --db "$1" --format csv \
+    "SELECT r.num_contexts, r.seed, c.episode, c.mean_return, c.collisions, c.successes FROM curve c JOIN runs r ON r.id = c.run_id ORDER BY r.num_contexts, r.seed, c.episode"
+  "$BTRL" sql --db "$1" --format csv \
+    "SELECT r.num_contexts, r.seed, e.context_idx, e.episode_return, e.outcome, e.steps FROM evaluations e JOIN runs r ON r.id = e.run_id ORDER BY r.num_contexts, r.seed, e.context_idx"
+}
+episodes_of() {  # DB WORKER -> episodes that worker wrote
+  "$BTRL" sql --db "$1" --format csv "SELECT COUNT(*) FROM episodes WHERE worker = '$2'" 2>/dev/null | tail -1
+}
+
+# 1. The one-host reference: `btrl up` (2 slots, 2 workers) in a namespace of its own.
+t0=$SECONDS
+ip netns exec "$P-one" env OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 \
+  "$BTRL" up --domain "$D" --db "$T/one.db" --slots 2 --workers 2 >"$T/up.log" 2>&1 &
+UP=$!
+PIDS+=("$UP")
+if ip netns exec "$P-one" timeout 150 "$BTRL" sweep launch "$T/sweep.pbtxt" --wait --domain "$D" \
+     >/dev/null 2>"$T/one.err"; then
+  ONE_S=$((SECONDS - t0))
+  log "one-host sweep: ${ONE_S} s"
+else
+  fail "one-host sweep: $(tail -3 "$T/one.err") / $(tail -3 "$T/up.log")"
+fi
+kill -TERM "$UP" 2>/dev/null
+wait "$UP" 2>/dev/null
+results "$T/one.db" >"$T/one.csv"
+
+# 2. No discovery server yet: a participant says so, with the address, after its timeout.
+ip netns exec "$P-a" "${ENV[@]}" timeout 20 "$BTRL" worker --id probe "${NET[@]}" --dds-discovery-timeout 2 >"$T/probe.out" 2>"$T/probe.err"
+rc=$?
+if [ "$rc" -ne 0 ] && [ "$rc" -ne 124 ] &&
+   grep -q "no DDS discovery server answered within 2 s at $SERVER" "$T/probe.err"; then
+  pass "an unreachable discovery server: exit $rc, '$(grep -o "no DDS discovery server[^(]*" "$T/probe.err" | head -1)'"
+else
+  fail "unreachable discovery server: exit $rc, $(tail -3 "$T/probe.err")"
+fi
+
+# 3. The four hosts.
+t0=$SECONDS
+ip netns exec "$P-s" "${ENV[@]}" fastdds discovery -i 0 -l 10.77.0.1 -p 11811 >"$T/ds.log" 2>&1 &
+PIDS+=($!)
+sleep 0.5
+ip netns exec "$P-s" "${ENV[@]}" "$BTRL" scheduler --db "$T/net.db" "${NET[@]}" >"$T/scheduler.log" 2>&1 &
+PIDS+=($!)
+ip netns exec "$P-l" "${ENV[@]}" "$BTRL" learner --slots 2 --id hostl/learner "${NET[@]}" >"$T/learner.log" 2>&1 &
+PIDS+=($!)
+for h in a b; do
+  ip netns exec "$P-$h" "${ENV[@]}" "$BTRL" worker --id "host$h/worker" --action-timeout 5 "${NET[@]}" >"$T/worker-$h.log" 2>&1 &
+  PIDS+=($!)
+done
+ip netns exec "$P-s" "${ENV[@]}" timeout 170 "$BTRL" sweep launch "$T/sweep.pbtxt" --wait "${NET[@]}" >/dev/null 2>"$T/net.err" &
+LAUNCH=$!
+PIDS+=("$LAUNCH")
+
+if [ "$FAULT" = 1 ]; then
+  # Wait for host a to have done some work, then pull its cable.
+  for _ in $(seq 1 600); do
+    [ "$(episodes_of "$T/net.db" hosta/worker)" -ge 5 ] 2>/dev/null && break
+    kill -0 "$LAUNCH" 2>/dev/null || break
+    sleep 0.1
+  done
+  ip -n "$SW" link set pa down
+  log "host a's link down after $(episodes_of "$T/net.db" hosta/worker) of its episodes"
+  sleep 1  # a result already on the wire may still land
+  a_down=$(episodes_of "$T/net.db" hosta/worker)
+  b_down=$(episodes_of "$T/net.db" hostb/worker)
+  sleep 8  # past the scheduler's worker timeout (2 s) and the worker's action timeout (5 s)
+  a_still=$(episodes_of "$T/net.db" hosta/worker)
+  b_still=$(episodes_of "$T/net.db" hostb/worker)
+  ip -n "$SW" link set pa up
+  log "host a's link up: a $a_down -> $a_still episodes, b $b_down -> $b_still while it was down"
+  if [ "$a_still" = "$a_down" ] && [ "$b_still" -gt "$b_down" ]; then
+    pass "with its link down host a's worker stalls ($a_still episodes) while host b's goes on ($b_down -> $b_still)"
+  else
+    fail "link down: host a $a_down -> $a_still (expected no change), host b $b_down -> $b_still (expected more)"
+  fi
+fi
+
+if wait "$LAUNCH"; then
+  NET_S=$((SECONDS - t0))
+  log "netns sweep (4 hosts$([ "$FAULT" = 1 ] && echo ", one link down 8 s")): ${NET_S} s"
+  results "$T/net.db" >"$T/net.csv"
+  if [ -s "$T/one.csv" ] && cmp -s "$T/one.csv" "$T/net.csv" && [ "$(wc -l <"$T/net.csv")" -gt 10 ]; then
+    pass "the sweep across hosts equals the one-host sweep (curve and validation, $(wc -l <"$T/net.csv") rows)"
+  else
+    fail "the sweep across hosts differs from the one-host sweep: $(diff "$T/one.csv" "$T/net.csv" | head -6)"
+  fi
+  counts=$("$BTRL" sql --db "$T/net.db" --format csv "SELECT COUNT(*), COUNT(DISTINCT run_id || '/' || episode) FROM episodes" | tail -1)
+  [ "$counts" = "240,240" ] && pass "every episode committed once ($counts)" || fail "episodes (rows, distinct): $counts, expected 240,240"
+else
+  fail "the sweep across hosts did not finish: $(tail -3 "$T/net.err") / scheduler: $(tail -3 "$T/scheduler.log")"
+fi
+if [ "$FAULT" = 1 ]; then
+  a_end=$(episodes_of "$T/net.db" hosta/worker)
+  if [ "${a_end:-0}" -gt "${a_still:-0}" ]; then
+    pass "host a's worker is given work again after its link returns ($a_still -> $a_end episodes)"
+  else
+    fail "host a's worker got no work after its link returned: $a_still -> $a_end episodes (worker log: $(tail -2 "$T/worker-a.log"); scheduler: $(grep -i "hosta" "$T/scheduler.log" | tail -3))"
+  fi
+fi
+echo "wall.one_host_s ${ONE_S:-?}  wall.netns_s ${NET_S:-?}  load $(cut -d' ' -f1-3 /proc/loadavg)"
+
+if [ "$fails" -gt 0 ]; then
+  [ -n "${KEEP_LOGS:-}" ] && cp -r "$T" "$KEEP_LOGS" && echo "logs kept in $KEEP_LOGS"
+  echo "$fails check(s) failed"
+  exit 1
+fi
+echo "all multi-host checks passed"
