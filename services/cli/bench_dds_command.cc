@@ -4,6 +4,10 @@
 //     batched (1, 64, 512 per sample), with loss and duplicates counted by sequence number;
 //   - the round trip of one central-inference action (ActRequest -> ActReply), p50/p99;
 //   - policy-weight delivery latency (a 256x256 actor, ~0.3 MB) publish -> take, p50/p99.
+// The reader side is a forked child, or with --reader-command any command that runs
+// `btrl bench-dds --role reader` elsewhere (another host, a network namespace) and whose stdout
+// carries the reader's report back. Weight latency compares two wall clocks: across hosts it is
+// only as good as their synchronisation (one machine's namespaces share one clock).
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -75,7 +79,10 @@ int Reader(const dds::DdsOptions& d, int report_fd) {
         std::lock_guard<std::mutex> l(mu);
         weight_ms.push_back((service::WallNanos() - pw.published_ns()) / 1e6);
       });
-  if (!s1.ok() || !s2.ok() || !s3.ok()) return 1;
+  // With DDS-Security the reader runs as a learner identity, which may not read weights (no role
+  // does at max_policy_lag 0): the weight phase is skipped then.
+  const bool secure = !(*p)->options().security_dir.empty();
+  if (!s1.ok() || !s2.ok() || (!s3.ok() && !secure)) return 1;
   std::unique_lock<std::mutex> l(mu);
   uint64_t reported = 0;
   while (!done) {
@@ -103,25 +110,46 @@ int Reader(const dds::DdsOptions& d, int report_fd) {
 int BenchDdsCommand(const std::vector<std::string>& args) {
   dds::DdsOptions d;
   double seconds = 2;
+  std::string role = "both", reader_command;
   Flags f("bench-dds");
   f.Double("seconds", &seconds, "seconds per throughput phase");
+  f.String("role", &role, "both (writer + a reader it starts) | reader (the reader alone, reporting on stdout)");
+  f.String("reader-command", &reader_command,
+           "a shell command that runs `btrl bench-dds --role reader ...` elsewhere (e.g. `ip netns exec NS ...`, "
+           "`ssh HOST ...`); default: a forked reader on this host");
   AddDdsFlags(f, &d);
   if (auto exit_code = f.ParseCommandLine(args)) return *exit_code;
-  int fds[2];
-  if (pipe(fds) != 0) return Fail("bench-dds", "pipe failed", 1);
-  const pid_t child = fork();
-  if (child == 0) {
-    close(fds[0]);
-    _exit(Reader(d, fds[1]));
+  if (role == "reader") {
+    const int out = dup(STDOUT_FILENO);  // the report; anything a library prints goes to stderr
+    dup2(STDERR_FILENO, STDOUT_FILENO);
+    return Reader(d, out);
   }
-  close(fds[1]);
-  FILE* report = fdopen(fds[0], "r");
+  if (role != "both") return Fail("bench-dds", "--role must be both or reader, got '" + role + "'", 2);
+  FILE* report = nullptr;
+  pid_t child = -1;
+  if (!reader_command.empty()) {
+    report = popen(reader_command.c_str(), "r");
+    if (report == nullptr) return Fail("bench-dds", "cannot run --reader-command '" + reader_command + "'", 1);
+  } else {
+    int fds[2];
+    if (pipe(fds) != 0) return Fail("bench-dds", "pipe failed", 1);
+    child = fork();
+    if (child == 0) {
+      close(fds[0]);
+      _exit(Reader(d, fds[1]));
+    }
+    close(fds[1]);
+    report = fdopen(fds[0], "r");
+  }
   auto p = dds::Participant::Create(d);
   if (!p.ok()) return FailWith("bench-dds", p.status());
   auto tw = (*p)->MakeWriter<msg::TransitionBatchPubSubType>(topics::kTransitions, "stream");
   auto rw = (*p)->MakeWriter<msg::ActRequestPubSubType>(topics::kActRequest, "stream");
   auto ww = (*p)->MakeWriter<msg::PolicyWeightsPubSubType>(topics::kWeights, "weights");
-  if (!tw.ok() || !rw.ok() || !ww.ok()) return Fail("bench-dds", "cannot create writers", 1);
+  // With DDS-Security the writer runs as a worker identity, which may not publish weights.
+  const bool secure = !(*p)->options().security_dir.empty();
+  if (!tw.ok() || !rw.ok() || (!ww.ok() && !secure)) return Fail("bench-dds", "cannot create writers", 1);
+  const bool weights = ww.ok();
   std::mutex mu;
   std::condition_variable cv;
   std::optional<uint64_t> got_step;
@@ -133,12 +161,14 @@ int BenchDdsCommand(const std::vector<std::string>& args) {
                                                         });
   if (!rs.ok()) return FailWith("bench-dds", rs);
   const double wait_until = service::MonotonicSeconds() + 10;
-  while ((tw->matched() == 0 || rw->matched() == 0 || ww->matched() == 0) && service::MonotonicSeconds() < wait_until) {
+  while ((tw->matched() == 0 || rw->matched() == 0 || (weights && ww->matched() == 0)) &&
+         service::MonotonicSeconds() < wait_until) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the reply path matches too
-  std::printf("dds.profile                   %s, domain %d, two processes on one host\n",
-              d.participant_profile.c_str(), d.domain_id);
+  std::printf("dds.profile                   %s, domain %d, %s%s%s\n", d.participant_profile.c_str(), d.domain_id,
+              reader_command.empty() ? "two processes on one host" : "reader: ", reader_command.c_str(),
+              dds::WithSecurityFromEnvironment(d).security_dir.empty() ? "" : ", DDS-Security on");
   uint64_t seq = 0;
   msg::Transition t;
   t.obs(std::vector<float>(6, 0.25f));
@@ -197,7 +227,7 @@ int BenchDdsCommand(const std::vector<std::string>& args) {
   pw.obs_dim(6);
   pw.action_dim(2);
   pw.actor(std::vector<float>(6 * 256 + 256 + 256 * 256 + 256 + 256 * 4 + 4, 0.01f));
-  for (int i = 0; i < 40; ++i) {
+  for (int i = 0; weights && i < 40; ++i) {
     pw.run_id(i + 1);  // one instance per snapshot: keep-last 1 per run would let a new one replace it
     pw.version(i);
     pw.published_ns(service::WallNanos());
@@ -216,10 +246,18 @@ int BenchDdsCommand(const std::vector<std::string>& args) {
     while (std::fscanf(report, "%lf", &v) == 1) lat.push_back(v);
   }
   (void)buf;
-  std::printf("dds.weights_latency_ms        p50 %.2f  p99 %.2f  (%zu of 40 snapshots of %zu floats)\n", Pct(lat, 0.5),
-              Pct(lat, 0.99), lat.size(), pw.actor().size());
+  if (weights) {
+    std::printf("dds.weights_latency_ms        p50 %.2f  p99 %.2f  (%zu of 40 snapshots of %zu floats)\n", Pct(lat, 0.5),
+                Pct(lat, 0.99), lat.size(), pw.actor().size());
+  } else {
+    std::printf("dds.weights_latency_ms        skipped: this identity may not publish weights\n");
+  }
   int status = 0;
-  waitpid(child, &status, 0);
+  if (child > 0) {
+    waitpid(child, &status, 0);
+  } else {
+    pclose(report);
+  }
   return 0;
 }
 
