@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <condition_variable>
+#include <cstdio>
 #include <cstdlib>
 #include <mutex>
 
@@ -166,6 +167,13 @@ StatusOr<std::unique_ptr<Participant>> Participant::Create(const DdsOptions& giv
     if (!(options.discovery_timeout_s > 0)) {
       return InvalidArgumentError("the discovery-server timeout must be > 0 seconds, got " +
                                   std::to_string(options.discovery_timeout_s));
+    }
+    for (const DiscoveryServer& d : servers) {
+      if (options.participant_profile == "btrl_local" && d.ip.rfind("127.", 0) != 0) {
+        return InvalidArgumentError("discovery server " + d.ip + ":" + std::to_string(d.port) +
+                                    " is not on this host, and profile btrl_local reaches 127.0.0.1 only: "
+                                    "use --dds-profile btrl_net (or btrl_udp)");
+      }
     }
     auto& discovery = qos.wire_protocol().builtin.discovery_config;
     discovery.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;

@@ -142,7 +142,8 @@ DdsOptions ClientOptions(const char* name, int port) {
   o.discovery_timeout_s = 5;
   return o;
 }
-int TestPort() { return 21000 + static_cast<int>(getpid() % 20000); }
+// Below 7400, where no DDS domain puts its ports.
+int TestPort() { return 5000 + 2 * static_cast<int>(getpid() % 1000); }
 
 TEST(DiscoveryServersTest, AServerThatDoesNotAnswerFailsNamingItsAddressAfterTheTimeout) {
   const int port = TestPort();  // nothing listens there
@@ -215,6 +216,15 @@ TEST(DiscoveryServersTest, ABadServerListIsRefusedBeforeAnythingIsCreated) {
   ASSERT_FALSE(p.ok());
   EXPECT_EQ(p.status().code(), StatusCode::kInvalidArgument);
   EXPECT_NE(p.status().message().find("'localhost:11811'"), std::string::npos) << p.status().message();
+}
+
+TEST(DiscoveryServersTest, ARemoteServerWithTheLoopbackOnlyProfileIsRefused) {
+  DdsOptions o = ClientOptions("local-profile", 11811);
+  o.discovery_servers = "10.9.9.9:11811";
+  auto p = Participant::Create(o);  // btrl_local
+  ASSERT_FALSE(p.ok());
+  EXPECT_EQ(p.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(p.status().message().find("use --dds-profile btrl_net"), std::string::npos) << p.status().message();
 }
 
 }  // namespace
