@@ -8,9 +8,10 @@
 # server ($BTRL_DDS_DISCOVERY_SERVER): the namespaces share /dev/shm, so shared memory would
 # bypass the links and prove nothing. Checks:
 #   1. a participant that cannot reach the discovery server fails with its address and a timeout;
-#   2. mid-sweep, host a's link is pulled (the switch side set down): host a's episodes stop (the
-#      link really carries its traffic) while host b's go on; the link comes back and host a is
-#      given work again (new episodes by its worker);
+#   2. mid-sweep, host a's link is pulled (the switch side set down) for 9 s: host a is cut off
+#      (its worker's action requests time out, the scheduler reports it silent: the link really
+#      carries its traffic) while host b's worker goes on; the link comes back and host a's worker
+#      is given work again (new episodes by it in the database, alive in the scheduler's status);
 #   3. the sweep finishes, and its curve and validation evaluation equal those of the same config
 #      run on one host (`btrl up` in one namespace, shared memory + loopback), max_policy_lag 0.
 # It prints both sweeps' wall times. Namespaces are named per pid and removed on exit, processes
@@ -88,9 +89,9 @@ methods: ["bt-sac"]
 num_contexts: [2, 3]
 num_seeds: 1
 base_seed: 5
-episodes: 120
-checkpoint_every: 40
-evaluation { eval_every: 40 num_validation: 4 }
+episodes: 1000
+checkpoint_every: 200
+evaluation { eval_every: 200 num_validation: 4 }
 sac { batch_size: 32 learning_starts: 20 hidden: [32, 32] }
 CFG
 results() {
@@ -98,6 +99,9 @@ results() {
     "SELECT r.num_contexts, r.seed, c.episode, c.mean_return, c.collisions, c.successes FROM curve c JOIN runs r ON r.id = c.run_id ORDER BY r.num_contexts, r.seed, c.episode"
   "$BTRL" sql --db "$1" --format csv \
     "SELECT r.num_contexts, r.seed, e.context_idx, e.episode_return, e.outcome, e.steps FROM evaluations e JOIN runs r ON r.id = e.run_id ORDER BY r.num_contexts, r.seed, e.context_idx"
+}
+status_of() {  # STATUS_FILE WORKER FIELD -> the scheduler's view of that worker (episodes: as it reports)
+  python3 -c "import json,sys; print(*[w[sys.argv[3]] for w in json.load(open(sys.argv[1]))['workers'] if w['id']==sys.argv[2]])" "$@" 2>/dev/null
 }
 episodes_of() {  # DB WORKER -> episodes that worker wrote
   "$BTRL" sql --db "$1" --format csv "SELECT COUNT(*) FROM episodes WHERE worker = '$2'" 2>/dev/null | tail -1
@@ -156,19 +160,36 @@ if [ "$FAULT" = 1 ]; then
   done
   ip -n "$SW" link set pa down
   log "host a's link down after $(episodes_of "$T/net.db" hosta/worker) of its episodes"
-  sleep 1  # a result already on the wire may still land
-  a_down=$(episodes_of "$T/net.db" hosta/worker)
-  b_down=$(episodes_of "$T/net.db" hostb/worker)
-  sleep 8  # past the scheduler's worker timeout (2 s) and the worker's action timeout (5 s)
-  a_still=$(episodes_of "$T/net.db" hosta/worker)
-  b_still=$(episodes_of "$T/net.db" hostb/worker)
+  # Episodes committed per worker every 0.5 s while the link is down (the scheduler commits a
+  # run's episodes in batches, with its checkpoints: the counts move in steps).
+  : >"$T/timeline"
+  for k in $(seq 1 18); do
+    sleep 0.5
+    echo "$k $(episodes_of "$T/net.db" hosta/worker) $(episodes_of "$T/net.db" hostb/worker)" >>"$T/timeline"
+  done
+  read -r _ a_still b_still < <(tail -1 "$T/timeline")
+  read -r _ a_first b_first < <(head -1 "$T/timeline")
+  a_reported=$(status_of "$T/net.db.status.json" hosta/worker episodes)
   ip -n "$SW" link set pa up
-  log "host a's link up: a $a_down -> $a_still episodes, b $b_down -> $b_still while it was down"
-  if [ "$a_still" = "$a_down" ] && [ "$b_still" -gt "$b_down" ]; then
-    pass "with its link down host a's worker stalls ($a_still episodes) while host b's goes on ($b_down -> $b_still)"
+  log "host a's link up; episodes (a/b) every 0.5 s while down: $(awk '{printf "%s/%s ", $2, $3}' "$T/timeline")"
+  # Host a's traffic really went over the link: its worker's action requests got no reply (central
+  # inference: no episode can end without the learner), the scheduler lost its heartbeats, and
+  # host b's worker took the work.
+  if grep -q "no reply from the learner" "$T/worker-a.log" && grep -q "worker hosta/worker went silent" "$T/scheduler.log" &&
+     ! grep -q "no reply from the learner" "$T/worker-b.log" && [ "$b_still" -gt "$b_first" ]; then
+    pass "with its link down host a's worker is cut off (its action requests time out, the scheduler hears nothing) while host b's goes on ($b_first -> $b_still)"
   else
-    fail "link down: host a $a_down -> $a_still (expected no change), host b $b_down -> $b_still (expected more)"
+    fail "link down did not cut host a off: worker a: $(grep -c "no reply from the learner" "$T/worker-a.log") action timeouts, scheduler: $(grep -c "hosta/worker went silent" "$T/scheduler.log") 'went silent'; host b $b_first -> $b_still"
   fi
+  # The link is back: host a's worker should be given work again while the sweep runs.
+  a_back=""
+  for _ in $(seq 1 200); do
+    kill -0 "$LAUNCH" 2>/dev/null || break
+    n=$(episodes_of "$T/net.db" hosta/worker)
+    [ "${n:-0}" -gt "$a_still" ] 2>/dev/null && { a_back=$n; break; }
+    sleep 0.1
+  done
+  back_after=$SECONDS
 fi
 
 if wait "$LAUNCH"; then
@@ -181,16 +202,18 @@ if wait "$LAUNCH"; then
     fail "the sweep across hosts differs from the one-host sweep: $(diff "$T/one.csv" "$T/net.csv" | head -6)"
   fi
   counts=$("$BTRL" sql --db "$T/net.db" --format csv "SELECT COUNT(*), COUNT(DISTINCT run_id || '/' || episode) FROM episodes" | tail -1)
-  [ "$counts" = "240,240" ] && pass "every episode committed once ($counts)" || fail "episodes (rows, distinct): $counts, expected 240,240"
+  [ "$counts" = "2000,2000" ] && pass "every episode committed once ($counts)" || fail "episodes (rows, distinct): $counts, expected 2000,2000"
 else
   fail "the sweep across hosts did not finish: $(tail -3 "$T/net.err") / scheduler: $(tail -3 "$T/scheduler.log")"
 fi
 if [ "$FAULT" = 1 ]; then
   a_end=$(episodes_of "$T/net.db" hosta/worker)
-  if [ "${a_end:-0}" -gt "${a_still:-0}" ]; then
-    pass "host a's worker is given work again after its link returns ($a_still -> $a_end episodes)"
+  alive=$(status_of "$T/net.db.status.json" hosta/worker alive)
+  a_reported_end=$(status_of "$T/net.db.status.json" hosta/worker episodes)
+  if [ -n "$a_back" ] && [ "$alive" = True ] && [ "${a_reported_end:-0}" -gt "${a_reported:-0}" ]; then
+    pass "host a's worker is given work again after its link returns ($a_still -> $a_end episodes in the db; it reports $a_reported -> $a_reported_end; alive)"
   else
-    fail "host a's worker got no work after its link returned: $a_still -> $a_end episodes (worker log: $(tail -2 "$T/worker-a.log"); scheduler: $(grep -i "hosta" "$T/scheduler.log" | tail -3))"
+    fail "host a's worker got no work after its link returned: $a_still -> $a_end episodes by the end of the sweep; the scheduler's status says hosta/worker alive=$alive, reported episodes $a_reported -> $a_reported_end (worker: $(tail -1 "$T/worker-a.log" | cut -c1-200); scheduler: $(grep -i "hosta" "$T/scheduler.log" | tail -2))"
   fi
 fi
 echo "wall.one_host_s ${ONE_S:-?}  wall.netns_s ${NET_S:-?}  load $(cut -d' ' -f1-3 /proc/loadavg)"
