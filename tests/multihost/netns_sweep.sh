@@ -9,8 +9,8 @@
 # bypass the links and prove nothing. Checks:
 #   1. a participant that cannot reach the discovery server fails with its address and a timeout;
 #   2. mid-sweep, host a's link is pulled (the switch side set down) for 9 s: host a is cut off
-#      (its worker's action requests time out, the scheduler reports it silent: the link really
-#      carries its traffic) while host b's worker goes on; the link comes back and host a's worker
+#      (the scheduler reports its worker silent: the link really carries its traffic) while host
+#      b's worker goes on; the link comes back and host a's worker
 #      is given work again (new episodes by it in the database, alive in the scheduler's status);
 #   3. the sweep finishes, and its curve and validation evaluation equal those of the same config
 #      run on one host (`btrl up` in one namespace, shared memory + loopback), max_policy_lag 0.
@@ -172,14 +172,14 @@ if [ "$FAULT" = 1 ]; then
   a_reported=$(status_of "$T/net.db.status.json" hosta/worker episodes)
   ip -n "$SW" link set pa up
   log "host a's link up; episodes (a/b) every 0.5 s while down: $(awk '{printf "%s/%s ", $2, $3}' "$T/timeline")"
-  # Host a's traffic really went over the link: its worker's action requests got no reply (central
-  # inference: no episode can end without the learner), the scheduler lost its heartbeats, and
-  # host b's worker took the work.
-  if grep -q "no reply from the learner" "$T/worker-a.log" && grep -q "worker hosta/worker went silent" "$T/scheduler.log" &&
-     ! grep -q "no reply from the learner" "$T/worker-b.log" && [ "$b_still" -gt "$b_first" ]; then
-    pass "with its link down host a's worker is cut off (its action requests time out, the scheduler hears nothing) while host b's goes on ($b_first -> $b_still)"
+  # Host a's traffic really went over the link: the scheduler stopped hearing host a's worker (its
+  # heartbeats; over shared memory they would have gone on), not host b's, and host b's worker
+  # took the work. (A worker caught mid-episode also logs that its action requests got no reply.)
+  if grep -q "worker hosta/worker went silent" "$T/scheduler.log" && ! grep -q "worker hostb/worker went silent" "$T/scheduler.log" &&
+     [ "$b_still" -gt "$b_first" ]; then
+    pass "with its link down host a's worker is cut off (the scheduler reports it silent; $(grep -c "no reply from the learner" "$T/worker-a.log") action request(s) timed out) while host b's goes on ($b_first -> $b_still)"
   else
-    fail "link down did not cut host a off: worker a: $(grep -c "no reply from the learner" "$T/worker-a.log") action timeouts, scheduler: $(grep -c "hosta/worker went silent" "$T/scheduler.log") 'went silent'; host b $b_first -> $b_still"
+    fail "link down did not cut host a off: scheduler: $(grep -c "hosta/worker went silent" "$T/scheduler.log") 'hosta went silent', $(grep -c "hostb/worker went silent" "$T/scheduler.log") 'hostb went silent'; host b $b_first -> $b_still"
   fi
   # The link is back: host a's worker should be given work again while the sweep runs.
   a_back=""
