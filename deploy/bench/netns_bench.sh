@@ -32,7 +32,9 @@ D=$((60 + $$ % 5))
 ENV=(env OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 BTRL_DDS_DOMAIN=$D BTRL_DDS_DISCOVERY_SERVER=10.78.0.1:11811)
 ip netns exec "$P-x" fastdds discovery -i 0 -l 10.78.0.1 -p 11811 >"$T/ds.log" 2>&1 &
 PIDS+=($!)
-sleep 0.5
+# Start nothing before the server listens: a Fast DDS 2.9 client started before its server was
+# not seen to connect within 8 s (deploy/dds/README.md).
+for _ in $(seq 1 100); do ip netns exec "$P-x" ss -uln | grep -q "10.78.0.1:11811" && break; sleep 0.1; done
 echo "# veth link, btrl_udp, discovery server 10.78.0.1:11811; load $(cut -d' ' -f1-3 /proc/loadavg)"
 
 bench() {  # LABEL [extra writer flags] -- [extra reader flags]

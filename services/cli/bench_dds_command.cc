@@ -43,7 +43,7 @@ double Pct(std::vector<double> v, double p) {
 // the pipe: per phase "received duplicates" and at the end the weight latencies.
 int Reader(const dds::DdsOptions& d, int report_fd) {
   auto p = dds::Participant::Create(d);
-  if (!p.ok()) return 1;
+  if (!p.ok()) return FailWith("bench-dds reader", p.status());
   auto reply_w = (*p)->MakeWriter<msg::ActReplyPubSubType>(topics::kActReply, "stream");
   if (!reply_w.ok()) return 1;
   std::mutex mu;

@@ -138,7 +138,9 @@ fi
 t0=$SECONDS
 ip netns exec "$P-s" "${ENV[@]}" fastdds discovery -i 0 -l 10.77.0.1 -p 11811 >"$T/ds.log" 2>&1 &
 PIDS+=($!)
-sleep 0.5
+# Start nothing before the server listens: a Fast DDS 2.9 client started before its server was
+# not seen to connect within 8 s (deploy/dds/README.md).
+for _ in $(seq 1 100); do ip netns exec "$P-s" ss -uln | grep -q "10.77.0.1:11811" && break; sleep 0.1; done
 ip netns exec "$P-s" "${ENV[@]}" "$BTRL" scheduler --db "$T/net.db" "${NET[@]}" >"$T/scheduler.log" 2>&1 &
 PIDS+=($!)
 ip netns exec "$P-l" "${ENV[@]}" "$BTRL" learner --slots 2 --id hostl/learner "${NET[@]}" >"$T/learner.log" 2>&1 &
@@ -194,7 +196,7 @@ fi
 
 if wait "$LAUNCH"; then
   NET_S=$((SECONDS - t0))
-  log "netns sweep (4 hosts$([ "$FAULT" = 1 ] && echo ", one link down 8 s")): ${NET_S} s"
+  log "netns sweep (4 hosts$([ "$FAULT" = 1 ] && echo ", one link down 9 s")): ${NET_S} s"
   results "$T/net.db" >"$T/net.csv"
   if [ -s "$T/one.csv" ] && cmp -s "$T/one.csv" "$T/net.csv" && [ "$(wc -l <"$T/net.csv")" -gt 10 ]; then
     pass "the sweep across hosts equals the one-host sweep (curve and validation, $(wc -l <"$T/net.csv") rows)"
