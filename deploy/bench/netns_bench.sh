@@ -5,7 +5,7 @@
 #   1. `btrl bench-dds` with its writer on one side and its reader on the other: transitions/s,
 #      action round trip and policy-weight latency p50/p99 (one clock: the namespaces share it);
 #   2. the same with DDS-Security on (writer: a worker identity, reader: a learner identity; the
-#      weight phase is skipped, as no role may read weights);
+#      weight phase is skipped, as no role may read weights), with multicast discovery;
 #   3. the sweep of tests/multihost/netns_sweep.sh without its fault, four hosts against one.
 # Usage: deploy/bench/netns_bench.sh path/to/btrl [SECONDS_PER_PHASE]
 set -uo pipefail
@@ -50,7 +50,10 @@ bench() {  # LABEL [extra writer flags] -- [extra reader flags]
 bench "plain"
 "$BTRL" pki init "$T/pki" >/dev/null && "$BTRL" pki issue "$T/pki" bench-w --role worker >/dev/null &&
   "$BTRL" pki issue "$T/pki" bench-r --role learner >/dev/null || exit 1
-bench "DDS-Security (PKI-DH, AES-GCM, access control)" --dds-security "$T/pki" --dds-identity bench-w -- \
+# Multicast discovery here: the plain `fastdds discovery` server has no identity, and secure
+# participants never matched through it (deploy/dds/README.md).
+ENV=(env OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 BTRL_DDS_DOMAIN=$D BTRL_DDS_DISCOVERY_SERVER=)
+bench "DDS-Security (PKI-DH, AES-GCM, access control), multicast discovery" --dds-security "$T/pki" --dds-identity bench-w -- \
   --dds-security "$T/pki" --dds-identity bench-r
 
 echo "## sweep: four hosts (netns, UDP, discovery server) against one host (btrl up)"
