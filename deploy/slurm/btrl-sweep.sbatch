@@ -140,9 +140,19 @@ dds=(--domain "$domain" --dds-profile "$profile")
 # DDS-Security on, a plain `fastdds discovery` server is an unauthenticated participant the secure
 # ones refuse (measured: no discovery); the server must then be a secure participant of the
 # sweep's PKI, which is what the hook below is for. Until then: multicast, or security off.
-# HOOK(discovery-server): when btrl processes take a discovery-server flag (issue 8, other branch),
-# append it here, e.g. dds+=(--discovery-server "$BTRL_DISCOVERY_SERVER"), and pass it on to the nodes.
-if [ -n "${ROS_DISCOVERY_SERVER:-}" ]; then
+# BTRL_DDS_DISCOVERY_SERVER=IP:PORT[,IP:PORT] does the same through btrl's own option (every btrl
+# process reads it; srun passes it on), and a server that does not answer within
+# --dds-discovery-timeout is an error naming the address instead of a silent wait
+# (deploy/dds/README.md). The same caveat about DDS-Security holds.
+if [ -n "${BTRL_DDS_DISCOVERY_SERVER:-}" ] && [ "$profile" = btrl_local ]; then
+  say "error: BTRL_DDS_DISCOVERY_SERVER is set but profile btrl_local only reaches this node; use BTRL_DDS_PROFILE=btrl_net"
+  exit 2
+fi
+if [ -n "${BTRL_DDS_DISCOVERY_SERVER:-}" ]; then
+  say "discovery through the discovery server BTRL_DDS_DISCOVERY_SERVER=$BTRL_DDS_DISCOVERY_SERVER"
+  [ "${BTRL_DDS_SECURITY:-}" = off ] ||
+    say "warning: with DDS-Security on, the discovery server must itself be a secure participant of the sweep's PKI; a plain \`fastdds discovery\` is refused and nothing is discovered (BTRL_DDS_SECURITY=off, or multicast)"
+elif [ -n "${ROS_DISCOVERY_SERVER:-}" ]; then
   if [ "$profile" = btrl_local ]; then
     say "note: ROS_DISCOVERY_SERVER is set but profile btrl_local ignores it (one node: shared memory + loopback)"
   else

@@ -569,7 +569,10 @@ void SchedulerService::Impl::CheckLiveness(double now) {
       w.alive = false;
       if (w.lease != 0) {
         BTRL_LOG(WARNING) << "scheduler: worker " << id << " went silent; its episode is handed out again";
-        CancelLease(w.lease, false);
+        // Sent although the worker may not hear it now: if it is only cut off, the reliable
+        // writer delivers the cancel when the link is back and the worker drops the stale
+        // episode at once instead of waiting for its learner to time out.
+        CancelLease(w.lease, true);
       }
     }
   }

@@ -164,10 +164,14 @@ if [ "$FAULT" = 1 ]; then
   log "host a's link down after $(episodes_of "$T/net.db" hosta/worker) of its episodes"
   # Episodes committed per worker every 0.5 s while the link is down (the scheduler commits a
   # run's episodes in batches, with its checkpoints: the counts move in steps).
+  # Down for 9 s, or from 3 s on (the scheduler calls a worker silent after 2 s) as soon as the
+  # sweep is half done, so that enough of it is left for host a to rejoin whatever the load.
   : >"$T/timeline"
   for k in $(seq 1 18); do
     sleep 0.5
     echo "$k $(episodes_of "$T/net.db" hosta/worker) $(episodes_of "$T/net.db" hostb/worker)" >>"$T/timeline"
+    done_eps=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['sweeps'][0]['episodes_done'])" "$T/net.db.status.json" 2>/dev/null)
+    [ "$k" -ge 6 ] && [ "${done_eps:-0}" -ge 1000 ] && break
   done
   read -r _ a_still b_still < <(tail -1 "$T/timeline")
   read -r _ a_first b_first < <(head -1 "$T/timeline")
@@ -183,12 +187,13 @@ if [ "$FAULT" = 1 ]; then
   else
     fail "link down did not cut host a off: scheduler: $(grep -c "hosta/worker went silent" "$T/scheduler.log") 'hosta went silent', $(grep -c "hostb/worker went silent" "$T/scheduler.log") 'hostb went silent'; host b $b_first -> $b_still"
   fi
-  # The link is back: host a's worker should be given work again while the sweep runs.
+  # The link is back: host a's worker should be given work again while the sweep runs. Seen in
+  # the episodes it reports finishing (the database only moves at checkpoints).
   a_back=""
   for _ in $(seq 1 200); do
     kill -0 "$LAUNCH" 2>/dev/null || break
-    n=$(episodes_of "$T/net.db" hosta/worker)
-    [ "${n:-0}" -gt "$a_still" ] 2>/dev/null && { a_back=$n; break; }
+    n=$(status_of "$T/net.db.status.json" hosta/worker episodes)
+    [ "${n:-0}" -gt "$((a_reported + 2))" ] 2>/dev/null && { a_back=$n; break; }
     sleep 0.1
   done
   back_after=$SECONDS
@@ -212,8 +217,8 @@ if [ "$FAULT" = 1 ]; then
   a_end=$(episodes_of "$T/net.db" hosta/worker)
   alive=$(status_of "$T/net.db.status.json" hosta/worker alive)
   a_reported_end=$(status_of "$T/net.db.status.json" hosta/worker episodes)
-  if [ -n "$a_back" ] && [ "$alive" = True ] && [ "${a_reported_end:-0}" -gt "${a_reported:-0}" ]; then
-    pass "host a's worker is given work again after its link returns ($a_still -> $a_end episodes in the db; it reports $a_reported -> $a_reported_end; alive)"
+  if [ -n "$a_back" ] && [ "$alive" = True ]; then
+    pass "host a's worker is given work again after its link returns (it reports $a_reported -> $a_back episodes while the sweep runs, $a_reported_end at the end; $a_still -> $a_end in the db; alive)"
   else
     fail "host a's worker got no work after its link returned: $a_still -> $a_end episodes by the end of the sweep; the scheduler's status says hosta/worker alive=$alive, reported episodes $a_reported -> $a_reported_end (worker: $(tail -1 "$T/worker-a.log" | cut -c1-200); scheduler: $(grep -i "hosta" "$T/scheduler.log" | tail -2))"
   fi
