@@ -103,7 +103,7 @@ echo "inprocess.sum  wall $sum s (half: $(awk -v a="$sum" 'BEGIN {print a / 2}')
 # If the cores were independent this would take half the sum; the service cannot beat it.
 t0=$(now)
 for n in 1 5 10 20 30; do for s in 0 1; do echo "$n $s"; done; done |
-  xargs -P 2 -L 1 sh -c '"$0" train --contexts "$2" --seed "$3" --episodes "$1" --progress-every 0 >/dev/null' "$B" "$EPISODES"
+  xargs -P 2 -L 1 sh -c '"$0" train --contexts "$2" --seed "$3" --episodes "$1" --progress-every 0 >/dev/null 2>&1' "$B" "$EPISODES"
 par=$(awk -v a="$(now)" -v b="$t0" 'BEGIN {print a - b}')
 echo "inprocess.two_at_a_time  wall $par s  ($(awk -v a="$par" -v b="$sum" 'BEGIN {printf "%.3f", a / (b / 2)}') x half the sum: what two concurrent processes get from these cores)"
 for setup in "1 1 3" "1 2 5" "2 2 9"; do
