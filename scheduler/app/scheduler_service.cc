@@ -168,7 +168,8 @@ class SchedulerService::Impl {
   std::map<std::pair<std::string, uint64_t>, msg::SweepReply> replies_;
   std::set<uint64_t> banned_;  // worker incarnations refused for claiming a taken id
   double last_status_ = 0, last_maintenance_ = 0;
-  bool place_due_ = false;  // a slot came free: place before the next maintenance period
+  bool place_due_ = false;
+  bool train_lost_ = false;  // a training lease went back since the last Assign (see CancelAheadOfLost)  // a slot came free: place before the next maintenance period
 };
 
 SchedulerService::SchedulerService(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -449,6 +450,7 @@ void SchedulerService::Impl::Handle(const msg::EpisodeSummary& s) {
   }
   if (s.failed()) {
     r.progress->Lost(lease.item);
+    train_lost_ |= lease.item.kind == WorkKind::kTrain;
     r.last_error = s.error().to_string();
     if (++r.failures[lease.item] >= options_.max_item_failures) {
       FailRun(r, "an episode failed " + std::to_string(options_.max_item_failures) + " times; last: " + s.error().to_string());
@@ -508,7 +510,10 @@ void SchedulerService::Impl::CancelLease(uint64_t lease_id, bool send) {
   auto it = leases_.find(lease_id);
   if (it == leases_.end()) return;
   auto r = runs_.find(it->second.run);
-  if (r != runs_.end() && r->second.progress != nullptr) r->second.progress->Lost(it->second.item);
+  if (r != runs_.end() && r->second.progress != nullptr) {
+    r->second.progress->Lost(it->second.item);
+    train_lost_ |= it->second.item.kind == WorkKind::kTrain;
+  }
   auto w = workers_.find(it->second.worker);
   if (send && w != workers_.end()) {
     msg::EpisodeAssignment a;
@@ -679,7 +684,8 @@ void SchedulerService::Impl::CancelAheadOfLost() {
 }
 
 void SchedulerService::Impl::Assign(double now) {
-  if (options_.train_window > 1) CancelAheadOfLost();
+  if (train_lost_ && options_.train_window > 1) CancelAheadOfLost();
+  train_lost_ = false;
   std::vector<RunState*> ready;
   for (auto& [id, r] : runs_) {
     if (r.phase == RunState::kPlaced && r.ready && !sweeps_[r.sweep_id].stopped) ready.push_back(&r);

@@ -88,6 +88,7 @@ class LearnerService::Impl {
     uint64_t epoch = 0;
     std::unique_ptr<RunServer> server;
     std::deque<msg::ActRequest> held;
+    bool trained = false;  // reported in trained_ (its last training episode is done)
   };
   struct Slot {
     std::thread thread;
@@ -440,6 +441,7 @@ void LearnerService::Impl::HandlePlace(Slot& slot, Placement& p) {
   e.epoch = p.epoch;
   e.server = std::move(*server);
   e.held.clear();
+  e.trained = false;
   BTRL_LOG(INFO) << "learner " << options_.learner_id << ": run " << p.run_id << " placement " << p.epoch
                  << (p.resume_episode > 0 ? " resumed at episode " + std::to_string(p.resume_episode) : " started");
   status_due_.store(true);  // the scheduler hands out the run's episodes once it hears of it
@@ -503,7 +505,8 @@ void LearnerService::Impl::HandleRequest(Slot& slot, const msg::ActRequest& req)
 }
 
 void LearnerService::Impl::AfterHandled(Slot& slot, int64_t run_id, RunEntry& e) {
-  if (e.server->episodes_done() == e.server->options().episodes) {
+  if (!e.trained && e.server->episodes_done() == e.server->options().episodes) {
+    e.trained = true;
     std::lock_guard<std::mutex> lock(route_mu_);
     trained_.insert(run_id);
   }
