@@ -21,8 +21,12 @@
 #   BTRL_DDS_SECURITY      a `btrl pki` directory (default $SLURM_SUBMIT_DIR/btrl-pki, created with
 #                          `btrl pki init` if missing; the identities this job needs are issued
 #                          there); `off` disables DDS-Security
+#   BTRL_DDS_PEERS         IP[,IP]: discovery by unicast announcements to these hosts instead of
+#                          multicast; with DDS-Security on several nodes, the default is the
+#                          allocation's node addresses (see "Discovery across nodes" below)
+#   BTRL_DDS_DISCOVERY_SERVER  IP:PORT[,IP:PORT] of Fast DDS discovery servers, without security only
 #   ROS_DISCOVERY_SERVER   IP:PORT of a Fast DDS discovery server, for btrl_net without multicast;
-#                          read by Fast DDS in every process (see "Discovery across nodes" below)
+#                          read by Fast DDS in every process; without security only
 #
 # Resume: the scheduler reloads every unfinished sweep from the database when it starts. A job
 # that finds the config's sweep (same name, same text) unfinished in BTRL_DB therefore does not
@@ -131,40 +135,57 @@ domain="${BTRL_DDS_DOMAIN:-$((1 + SLURM_JOB_ID % 232))}"
 is_count "$domain" && [ "$domain" -le 232 ] || die "BTRL_DDS_DOMAIN='$domain' must be a DDS domain id in 0..232"
 if [ "${#nodes[@]}" -eq 1 ]; then profile="${BTRL_DDS_PROFILE:-btrl_local}"; else profile="${BTRL_DDS_PROFILE:-btrl_net}"; fi
 dds=(--domain "$domain" --dds-profile "$profile")
-# Discovery across nodes. Without a discovery server the processes of btrl_net find each other by
-# multicast. With ROS_DISCOVERY_SERVER=IP:PORT in the environment, Fast DDS 2.9 itself makes every
-# btrl_net participant a client of that server (e.g. `fastdds discovery -i 0 -l IP -p PORT` on the
-# first node), and srun hands the variable to every task. Measured here: btrl_net processes with
-# it set and no server running never meet (`sweep launch` times out), and meet once the server
-# runs; btrl_local ignores it (it sets its own transports), which is right on one node. With
-# DDS-Security on, a plain `fastdds discovery` server is an unauthenticated participant the secure
-# ones refuse (measured: no discovery); the server must then be a secure participant of the
-# sweep's PKI, which is what the hook below is for. Until then: multicast, or security off.
-# BTRL_DDS_DISCOVERY_SERVER=IP:PORT[,IP:PORT] does the same through btrl's own option (every btrl
-# process reads it; srun passes it on), and a server that does not answer within
-# --dds-discovery-timeout is an error naming the address instead of a silent wait
-# (deploy/dds/README.md). The same caveat about DDS-Security holds.
+pki="${BTRL_DDS_SECURITY:-$PWD/btrl-pki}"
+unset BTRL_DDS_SECURITY BTRL_DDS_IDENTITY  # every process gets its identity by flag
+[ "$pki" = off ] && pki=""
+# Discovery across nodes (deploy/dds/README.md). Without security: multicast, or a Fast DDS discovery
+# server (BTRL_DDS_DISCOVERY_SERVER through btrl's option, which fails naming the address when no
+# server answers; or ROS_DISCOVERY_SERVER, read by Fast DDS itself and silent when nothing
+# answers), or unicast peers (BTRL_DDS_PEERS). With DDS-Security: multicast or unicast peers only.
+# Fast DDS 2.9's discovery server cannot take part in the security handshake (a secure discovery
+# server came with Fast DDS 2.10): the secure participants refuse a plain `fastdds discovery`
+# and nothing is discovered (measured), so that combination is refused here. On several nodes
+# with security on, the peers default to the allocation's node addresses, so discovery needs no
+# multicast. srun passes the variables on to every task.
+if [ -n "${BTRL_DDS_DISCOVERY_SERVER:-}" ] && [ -n "${BTRL_DDS_PEERS:-}" ]; then
+  say "error: both BTRL_DDS_DISCOVERY_SERVER and BTRL_DDS_PEERS are set; they are two ways to discover, set one"
+  exit 2
+fi
 if [ -n "${BTRL_DDS_DISCOVERY_SERVER:-}" ] && [ "$profile" = btrl_local ]; then
   say "error: BTRL_DDS_DISCOVERY_SERVER is set but profile btrl_local only reaches this node; use BTRL_DDS_PROFILE=btrl_net"
   exit 2
 fi
-if [ -n "${BTRL_DDS_DISCOVERY_SERVER:-}" ]; then
+if [ -n "$pki" ] && { [ -n "${BTRL_DDS_DISCOVERY_SERVER:-}" ] || { [ -n "${ROS_DISCOVERY_SERVER:-}" ] && [ "$profile" != btrl_local ]; }; }; then
+  say "error: a discovery server (${BTRL_DDS_DISCOVERY_SERVER:-$ROS_DISCOVERY_SERVER}) with DDS-Security on: Fast DDS 2.9's discovery server cannot join the security handshake (that came with Fast DDS 2.10) and nothing would be discovered; unset it to discover by unicast peers (BTRL_DDS_PEERS, default: the allocation's nodes), or set BTRL_DDS_SECURITY=off"
+  exit 2
+fi
+node_addr() {  # NODE -> its IPv4 address (Slurm's NodeAddr, resolved)
+  local a
+  a=$(scontrol show node -o "$1" 2>/dev/null | grep -o 'NodeAddr=[^ ]*' | cut -d= -f2)
+  [ -n "$a" ] || a="$1"
+  if ! [[ "$a" =~ ^[0-9]+\.[0-9]+\.[0-9]+\.[0-9]+$ ]]; then a=$(getent ahostsv4 "$a" | awk 'NR == 1 { print $1 }'); fi
+  echo "$a"
+}
+if [ -n "$pki" ] && [ "${#nodes[@]}" -gt 1 ] && [ -z "${BTRL_DDS_PEERS:-}" ]; then
+  peers=""
+  for n in "${nodes[@]}"; do
+    a=$(node_addr "$n")
+    [ -n "$a" ] || die "cannot find the IPv4 address of node $n (scontrol show node $n; getent ahostsv4 $n) for BTRL_DDS_PEERS; set BTRL_DDS_PEERS"
+    case ",$peers," in *",$a,"*) ;; *) peers="${peers:+$peers,}$a" ;; esac
+  done
+  export BTRL_DDS_PEERS="$peers"
+fi
+if [ -n "${BTRL_DDS_PEERS:-}" ]; then
+  say "discovery by unicast announcements to BTRL_DDS_PEERS=$BTRL_DDS_PEERS"
+elif [ -n "${BTRL_DDS_DISCOVERY_SERVER:-}" ]; then
   say "discovery through the discovery server BTRL_DDS_DISCOVERY_SERVER=$BTRL_DDS_DISCOVERY_SERVER"
-  [ "${BTRL_DDS_SECURITY:-}" = off ] ||
-    say "warning: with DDS-Security on, the discovery server must itself be a secure participant of the sweep's PKI; a plain \`fastdds discovery\` is refused and nothing is discovered (BTRL_DDS_SECURITY=off, or multicast)"
 elif [ -n "${ROS_DISCOVERY_SERVER:-}" ]; then
   if [ "$profile" = btrl_local ]; then
     say "note: ROS_DISCOVERY_SERVER is set but profile btrl_local ignores it (one node: shared memory + loopback)"
   else
     say "discovery through the discovery server ROS_DISCOVERY_SERVER=$ROS_DISCOVERY_SERVER"
-    [ "${BTRL_DDS_SECURITY:-}" = off ] ||
-      say "warning: with DDS-Security on, the discovery server must itself be a secure participant of the sweep's PKI; a plain \`fastdds discovery\` is refused and nothing is discovered (BTRL_DDS_SECURITY=off, or multicast)"
   fi
 fi
-
-pki="${BTRL_DDS_SECURITY:-$PWD/btrl-pki}"
-unset BTRL_DDS_SECURITY BTRL_DDS_IDENTITY  # every process gets its identity by flag
-[ "$pki" = off ] && pki=""
 export OPENBLAS_NUM_THREADS="${OPENBLAS_NUM_THREADS:-1}" OMP_NUM_THREADS="${OMP_NUM_THREADS:-1}"
 
 sql() { "$btrl" sql --db "$db" --format csv "$1" 2>/dev/null | tail -n +2; }

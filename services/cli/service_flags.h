@@ -21,6 +21,9 @@ inline void AddDdsFlags(Flags& f, dds::DdsOptions* o) {
            "multicast (default $BTRL_DDS_DISCOVERY_SERVER; unset: multicast)");
   f.Double("dds-discovery-timeout", &o->discovery_timeout_s,
            "with a discovery server: seconds to wait for it to answer before failing");
+  f.String("dds-peers", &o->peers,
+           "IP[,IP]: announce to these hosts by unicast instead of multicast (this host too if others run here); "
+           "works with --dds-security, which the discovery server does not (default $BTRL_DDS_PEERS)");
 }
 
 }  // namespace btrl::cli

@@ -113,9 +113,29 @@ StatusOr<std::vector<DiscoveryServer>> ParseDiscoveryServers(const std::string& 
   return out;
 }
 
+StatusOr<std::vector<std::string>> ParsePeers(const std::string& list) {
+  std::vector<std::string> out;
+  size_t begin = 0;
+  while (begin <= list.size()) {
+    size_t end = list.find(',', begin);
+    if (end == std::string::npos) end = list.size();
+    const std::string entry = list.substr(begin, end - begin);
+    in_addr addr{};
+    if (inet_pton(AF_INET, entry.c_str(), &addr) != 1) {
+      return InvalidArgumentError("DDS peer '" + entry + "' (entry " + std::to_string(out.size()) + " of '" + list +
+                                  "'): expected an IPv4 address, e.g. 10.0.0.2");
+    }
+    out.push_back(entry);
+    begin = end + 1;
+  }
+  return out;
+}
+
 DdsOptions WithDiscoveryFromEnvironment(DdsOptions o) {
   const char* v = std::getenv(kDiscoveryServerEnv);
   if (o.discovery_servers.empty() && v != nullptr) o.discovery_servers = v;
+  const char* peers = std::getenv(kPeersEnv);
+  if (o.peers.empty() && peers != nullptr) o.peers = peers;
   return o;
 }
 
@@ -160,6 +180,32 @@ StatusOr<std::unique_ptr<Participant>> Participant::Create(const DdsOptions& giv
                                   kSecurityIdentityEnv + " to an identity of `btrl pki list " + security_dir + "`");
     }
     BTRL_RETURN_IF_ERROR(EnableSecurity(security_dir, identity, &qos));
+  }
+  if (!options.peers.empty() && !options.discovery_servers.empty()) {
+    return InvalidArgumentError("both DDS peers (" + options.peers + ") and discovery servers (" +
+                                options.discovery_servers + ") are set: they are two ways to discover, give one "
+                                "(--dds-peers / $" + kPeersEnv + " or --dds-discovery-server / $" +
+                                kDiscoveryServerEnv + ")");
+  }
+  if (!options.peers.empty()) {
+    BTRL_ASSIGN_OR_RETURN(const std::vector<std::string> peers, ParsePeers(options.peers));
+    auto& initial = qos.wire_protocol().builtin.initialPeersList;
+    initial.clear();
+    const auto& ports = qos.wire_protocol().port;
+    for (const std::string& ip : peers) {
+      if (options.participant_profile == "btrl_local" && ip.rfind("127.", 0) != 0) {
+        return InvalidArgumentError("DDS peer " + ip + " is not this host, and profile btrl_local reaches 127.0.0.1 "
+                                    "only: use --dds-profile btrl_net (or btrl_udp)");
+      }
+      for (int id = 0; id < kPeerParticipantIds; ++id) {
+        eprosima::fastrtps::rtps::Locator_t locator;  // UDPv4 by default
+        eprosima::fastrtps::rtps::IPLocator::setIPv4(locator, ip);
+        // RTPS's well-known metatraffic unicast port of participant `id` on this domain.
+        locator.port = ports.portBase + ports.domainIDGain * static_cast<uint32_t>(options.domain_id) +
+                       ports.offsetd1 + ports.participantIDGain * static_cast<uint32_t>(id);
+        initial.push_back(locator);
+      }
+    }
   }
   std::vector<DiscoveryServer> servers;
   if (!options.discovery_servers.empty()) {

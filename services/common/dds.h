@@ -7,6 +7,9 @@
 // Discovery is multicast (SIMPLE) by default. With discovery servers (DdsOptions::discovery_servers,
 // deploy/dds/README.md) the participant is a Fast DDS CLIENT of `fastdds discovery` servers and
 // Create waits until one of them answers, failing with the addresses after discovery_timeout_s.
+// With peers (DdsOptions::peers) it stays SIMPLE but announces itself by unicast to the listed
+// hosts instead of multicast: the way to run DDS-Security without multicast, since Fast DDS 2.9's
+// discovery server cannot take part in the security handshake (that came in Fast DDS 2.10).
 //
 // Errors from Fast DDS (return codes, null entities) become Status values naming the topic and
 // profile; nothing throws across this header.
@@ -57,7 +60,22 @@ struct DdsOptions {
   std::string discovery_servers;
   // With discovery servers: seconds Create waits for one of them to answer before it fails.
   double discovery_timeout_s = 10;
+  // Hosts to announce this participant to by unicast, "IP[,IP...]" (IPv4), this host included when
+  // other participants run here: SIMPLE discovery without multicast (kPeerParticipantIds per host).
+  // Empty: $BTRL_DDS_PEERS; unset too: multicast. Excludes discovery_servers.
+  std::string peers;
 };
+
+// The environment variable that names the unicast discovery peers when DdsOptions doesn't.
+inline constexpr const char* kPeersEnv = "BTRL_DDS_PEERS";
+
+// With peers, announcements go to the well-known metatraffic ports of participant ids
+// 0..kPeerParticipantIds-1 on every peer host. A participant with a higher id on a host (more than
+// this many on it) is still found: it announces itself to the others, who then answer it.
+inline constexpr int kPeerParticipantIds = 32;
+
+// Parses "IP[,IP...]"; an error names the entry that is not an IPv4 address.
+StatusOr<std::vector<std::string>> ParsePeers(const std::string& list);
 
 // The environment variable that names the discovery servers when DdsOptions doesn't.
 inline constexpr const char* kDiscoveryServerEnv = "BTRL_DDS_DISCOVERY_SERVER";
@@ -72,7 +90,8 @@ struct DiscoveryServer {
 // Parses "IP:PORT[,IP:PORT...]"; an error names the entry that is not an IPv4 address and port.
 StatusOr<std::vector<DiscoveryServer>> ParseDiscoveryServers(const std::string& list);
 
-// `o` with an empty discovery_servers taken from $BTRL_DDS_DISCOVERY_SERVER.
+// `o` with an empty discovery_servers taken from $BTRL_DDS_DISCOVERY_SERVER and empty peers from
+// $BTRL_DDS_PEERS.
 DdsOptions WithDiscoveryFromEnvironment(DdsOptions o);
 
 // The domain id from $BTRL_DDS_DOMAIN, or kDefaultDomain.

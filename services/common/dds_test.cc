@@ -227,5 +227,73 @@ TEST(DiscoveryServersTest, ARemoteServerWithTheLoopbackOnlyProfileIsRefused) {
   EXPECT_NE(p.status().message().find("use --dds-profile btrl_net"), std::string::npos) << p.status().message();
 }
 
+TEST(PeersTest, ParsesAddressesAndRefusesOthersNamingTheEntry) {
+  auto peers = ParsePeers("10.0.0.1,192.168.5.20");
+  ASSERT_TRUE(peers.ok()) << peers.status().message();
+  EXPECT_EQ(*peers, (std::vector<std::string>{"10.0.0.1", "192.168.5.20"}));
+  for (const char* bad : {"", "10.0.0.1:7410", "host", "10.0.0.300", "10.0.0.1,", ",10.0.0.1"}) {
+    auto p = ParsePeers(bad);
+    ASSERT_FALSE(p.ok()) << bad;
+    EXPECT_NE(p.status().message().find("expected an IPv4 address"), std::string::npos) << p.status().message();
+  }
+  auto p = ParsePeers("10.0.0.1,node2");
+  ASSERT_FALSE(p.ok());
+  EXPECT_NE(p.status().message().find("'node2' (entry 1"), std::string::npos) << p.status().message();
+}
+
+TEST(PeersTest, TheEnvironmentNamesThePeersOnlyWhenTheOptionsDoNot) {
+  setenv(kPeersEnv, "10.1.1.1", 1);
+  DdsOptions o;
+  EXPECT_EQ(WithDiscoveryFromEnvironment(o).peers, "10.1.1.1");
+  o.peers = "10.2.2.2";
+  EXPECT_EQ(WithDiscoveryFromEnvironment(o).peers, "10.2.2.2");
+  unsetenv(kPeersEnv);
+  EXPECT_EQ(WithDiscoveryFromEnvironment(DdsOptions()).peers, "");
+}
+
+TEST(PeersTest, PeersAndADiscoveryServerTogetherAreRefused) {
+  DdsOptions o = TestOptions("both");
+  o.peers = "127.0.0.1";
+  o.discovery_servers = "127.0.0.1:11811";
+  auto p = Participant::Create(o);
+  ASSERT_FALSE(p.ok());
+  EXPECT_EQ(p.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(p.status().message().find("two ways to discover"), std::string::npos) << p.status().message();
+}
+
+TEST(PeersTest, ARemotePeerWithTheLoopbackOnlyProfileIsRefused) {
+  DdsOptions o = TestOptions("local-peer");
+  o.peers = "10.9.9.9";
+  auto p = Participant::Create(o);  // btrl_local
+  ASSERT_FALSE(p.ok());
+  EXPECT_NE(p.status().message().find("DDS peer 10.9.9.9 is not this host"), std::string::npos)
+      << p.status().message();
+}
+
+// Unicast announcements to 127.0.0.1: both participants find each other and exchange data
+// (tests/multihost/netns_sweep.sh --secure runs a sweep this way with multicast switched off).
+TEST(PeersTest, ParticipantsAnnouncedByUnicastFindEachOtherAndExchangeData) {
+  DdsOptions o = TestOptions("peer-reader");
+  o.participant_profile = "btrl_udp";
+  o.peers = "127.0.0.1";
+  auto sub = Participant::Create(o);
+  o.name = "peer-writer";
+  auto pub = Participant::Create(o);
+  ASSERT_TRUE(sub.ok()) << sub.status().message();
+  ASSERT_TRUE(pub.ok()) << pub.status().message();
+  KeySet seen;
+  ASSERT_TRUE((*sub)->MakeReader<msg::WorkerStatusPubSubType>(
+                     topics::kWorkerStatus, "status",
+                     [&](const msg::WorkerStatus& s, const auto&) { seen.Add(s.worker_id().to_string()); })
+                  .ok());
+  auto w = (*pub)->MakeWriter<msg::WorkerStatusPubSubType>(topics::kWorkerStatus, "status");
+  ASSERT_TRUE(w.ok());
+  WaitMatched(*w);
+  msg::WorkerStatus s;
+  s.worker_id("by-unicast");
+  ASSERT_TRUE(w->Write(s));
+  EXPECT_EQ(seen.WaitFor(1, 10), 1u);
+}
+
 }  // namespace
 }  // namespace btrl::dds

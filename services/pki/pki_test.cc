@@ -57,6 +57,7 @@ TEST(RolesTest, WorkerPublishesTransitionsButNeverWeightsOrControl) {
   }
   EXPECT_TRUE(MaySubscribe(g, topics::kAssign));
   EXPECT_TRUE(MaySubscribe(g, topics::kActReply));
+  EXPECT_TRUE(MaySubscribe(g, topics::kSweepStatus));  // whether the scheduler hears it
   EXPECT_FALSE(MaySubscribe(g, topics::kWeights));
 }
 

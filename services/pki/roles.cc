@@ -51,8 +51,10 @@ TopicGrants GrantsFor(Role role) {
     case Role::kWorker:
       // workers/app/worker_service.cc. Not weights (no worker reads them at max_policy_lag 0) and
       // no control topic: a stolen worker identity can neither steal policies nor steer a sweep.
+      // The sweep status (summaries a reader may see too) tells a worker whether the scheduler
+      // hears it.
       return Sorted({{topics::kActRequest, topics::kEpisodeSummary, topics::kWorkerStatus, topics::kTransitions},
-                     {topics::kAssign, topics::kActReply}});
+                     {topics::kAssign, topics::kActReply, topics::kSweepStatus}});
     case Role::kReader:
       return Sorted({{},
                      {topics::kEpisodeSummary, topics::kWorkerStatus, topics::kLearnerStatus,

@@ -7,3 +7,8 @@ endif()
 add_test(NAME netns_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_sweep.sh $<TARGET_FILE:btrl>)
 set_tests_properties(netns_sweep PROPERTIES LABELS "heavy" TIMEOUT 300 SKIP_RETURN_CODE 77
   ENVIRONMENT "OPENBLAS_NUM_THREADS=1;OMP_NUM_THREADS=1")
+# The same sweep with DDS-Security on and multicast off, discovering by unicast peers
+# (BTRL_DDS_PEERS); DDS domains 72..79.
+add_test(NAME netns_sweep_secure COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_sweep.sh $<TARGET_FILE:btrl> --secure)
+set_tests_properties(netns_sweep_secure PROPERTIES LABELS "heavy" TIMEOUT 300 SKIP_RETURN_CODE 77
+  ENVIRONMENT "OPENBLAS_NUM_THREADS=1;OMP_NUM_THREADS=1")

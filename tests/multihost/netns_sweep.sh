@@ -14,18 +14,26 @@
 #      is given work again (new episodes by it in the database, alive in the scheduler's status);
 #   3. the sweep finishes, and its curve and validation evaluation equal those of the same config
 #      run on one host (`btrl up` in one namespace, shared memory + loopback), max_policy_lag 0.
+# With --secure (and a fifth host c outside the peer list) the same sweep runs with DDS-Security on and multicast switched off on every link,
+# discovering by unicast announcements to the four hosts ($BTRL_DDS_PEERS; Fast DDS 2.9's discovery
+# server cannot join the security handshake). No link is pulled; instead it checks that a client
+# with the operator's certificate reaches the scheduler across the links, that one without a
+# certificate does not, and that without the peers nothing is found (multicast really is off).
 # It prints both sweeps' wall times. Namespaces are named per pid and removed on exit, processes
 # are stopped by pid. Exit 77 (CTest's SKIP_RETURN_CODE) where network namespaces are not permitted.
-# DDS domains 65..79.
-# Usage: netns_sweep.sh path/to/btrl [--no-fault]   (--no-fault: no link pulled; for the bench)
+# DDS domains 65..71 (plain), 72..79 (--secure).
+# Usage: netns_sweep.sh path/to/btrl [--no-fault | --secure]   (--no-fault: no link pulled; for the bench)
 set -uo pipefail
 BTRL="$1"
 FAULT=1
+SECURE=0
 [ "${2:-}" = "--no-fault" ] && FAULT=0
+[ "${2:-}" = "--secure" ] && FAULT=0 && SECURE=1
 SKIP=77
 T=$(mktemp -d)
 P="btrl$$"                      # namespace prefix, unique per test process
 NETS=(s l a b)                  # the hosts
+[ "$SECURE" = 1 ] && NETS+=(c)  # c (10.77.0.5): a host outside the peer list, for the probes
 ALL_NS=()
 PIDS=()
 fails=0
@@ -75,12 +83,29 @@ for h in "${NETS[@]}"; do
 done
 ip netns add "$P-one" && ALL_NS+=("$P-one") && ip -n "$P-one" link set lo up || { echo "FAIL ip netns add $P-one"; exit 1; }
 SERVER=10.77.0.1:11811
-D=$((65 + $$ % 15))
+PEERS=10.77.0.1,10.77.0.2,10.77.0.3,10.77.0.4
+if [ "$SECURE" = 1 ]; then D=$((72 + $$ % 8)); else D=$((65 + $$ % 7)); fi
 
 # ip netns exec "$P-HOST" "${ENV[@]}" CMD: CMD on host HOST with the service environment (exec, so
-# $! is CMD's own pid).
-ENV=(env OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 BTRL_DDS_DOMAIN=$D BTRL_DDS_DISCOVERY_SERVER=$SERVER)
+# $! is CMD's own pid). sec NAME: the security flags of identity NAME (none without --secure).
 NET=(--dds-profile btrl_udp)
+if [ "$SECURE" = 1 ]; then
+  ENV=(env OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 BTRL_DDS_DOMAIN=$D BTRL_DDS_PEERS=$PEERS)
+  # Multicast off: the switch floods no multicast to any port (no IGMP snooping, so every group is
+  # unregistered, and unregistered multicast is flooded nowhere), and the hosts' links say so.
+  ip -n "$SW" link set br0 type bridge mcast_snooping 0 || { echo "FAIL bridge mcast_snooping 0"; exit 1; }
+  for h in "${NETS[@]}"; do
+    ip -n "$SW" link set "p$h" type bridge_slave mcast_flood off || { echo "FAIL mcast_flood off on p$h"; exit 1; }
+    ip -n "$P-$h" link set eth0 multicast off
+  done
+  "$BTRL" pki init "$T/pki" >/dev/null || { echo "FAIL btrl pki init"; exit 1; }
+  for id in scheduler:scheduler operator:scheduler learner:learner worker-a:worker worker-b:worker; do
+    "$BTRL" pki issue "$T/pki" "${id%%:*}" --role "${id##*:}" >/dev/null || { echo "FAIL btrl pki issue $id"; exit 1; }
+  done
+else
+  ENV=(env OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 BTRL_DDS_DOMAIN=$D BTRL_DDS_DISCOVERY_SERVER=$SERVER)
+fi
+sec() { [ "$SECURE" = 1 ] && echo "--dds-security $T/pki --dds-identity $1"; }
 
 cat >"$T/sweep.pbtxt" <<'CFG'
 name: "netns"
@@ -89,9 +114,9 @@ methods: ["bt-sac"]
 num_contexts: [2, 3]
 num_seeds: 1
 base_seed: 5
-episodes: 1000
-checkpoint_every: 200
-evaluation { eval_every: 200 num_validation: 4 }
+episodes: 2000
+checkpoint_every: 400
+evaluation { eval_every: 400 num_validation: 4 }
 sac { batch_size: 32 learning_starts: 20 hidden: [32, 32] }
 CFG
 results() {
@@ -125,9 +150,11 @@ wait "$UP" 2>/dev/null
 results "$T/one.db" >"$T/one.csv"
 
 # 2. No discovery server yet: a participant says so, with the address, after its timeout.
-ip netns exec "$P-a" "${ENV[@]}" timeout 20 "$BTRL" worker --id probe "${NET[@]}" --dds-discovery-timeout 2 >"$T/probe.out" 2>"$T/probe.err"
+[ "$SECURE" = 0 ] && ip netns exec "$P-a" "${ENV[@]}" timeout 20 "$BTRL" worker --id probe "${NET[@]}" --dds-discovery-timeout 2 >"$T/probe.out" 2>"$T/probe.err"
 rc=$?
-if [ "$rc" -ne 0 ] && [ "$rc" -ne 124 ] &&
+if [ "$SECURE" = 1 ]; then
+  :
+elif [ "$rc" -ne 0 ] && [ "$rc" -ne 124 ] &&
    grep -q "no DDS discovery server answered within 2 s at $SERVER" "$T/probe.err"; then
   pass "an unreachable discovery server: exit $rc, '$(grep -o "no DDS discovery server[^(]*" "$T/probe.err" | head -1)'"
 else
@@ -136,22 +163,59 @@ fi
 
 # 3. The four hosts.
 t0=$SECONDS
-ip netns exec "$P-s" "${ENV[@]}" fastdds discovery -i 0 -l 10.77.0.1 -p 11811 >"$T/ds.log" 2>&1 &
+if [ "$SECURE" = 0 ]; then
+  ip netns exec "$P-s" "${ENV[@]}" fastdds discovery -i 0 -l 10.77.0.1 -p 11811 >"$T/ds.log" 2>&1 &
+  PIDS+=($!)
+  # Start nothing before the server listens: a Fast DDS 2.9 client started before its server was
+  # not seen to connect within 8 s (deploy/dds/README.md).
+  for _ in $(seq 1 100); do ip netns exec "$P-s" ss -uln | grep -q "10.77.0.1:11811" && break; sleep 0.1; done
+fi
+# shellcheck disable=SC2046  # sec's words are flags
+ip netns exec "$P-s" "${ENV[@]}" "$BTRL" scheduler --db "$T/net.db" "${NET[@]}" $(sec scheduler) >"$T/scheduler.log" 2>&1 &
 PIDS+=($!)
-# Start nothing before the server listens: a Fast DDS 2.9 client started before its server was
-# not seen to connect within 8 s (deploy/dds/README.md).
-for _ in $(seq 1 100); do ip netns exec "$P-s" ss -uln | grep -q "10.77.0.1:11811" && break; sleep 0.1; done
-ip netns exec "$P-s" "${ENV[@]}" "$BTRL" scheduler --db "$T/net.db" "${NET[@]}" >"$T/scheduler.log" 2>&1 &
-PIDS+=($!)
-ip netns exec "$P-l" "${ENV[@]}" "$BTRL" learner --slots 2 --id hostl/learner "${NET[@]}" >"$T/learner.log" 2>&1 &
+ip netns exec "$P-l" "${ENV[@]}" "$BTRL" learner --slots 2 --id hostl/learner "${NET[@]}" $(sec learner) >"$T/learner.log" 2>&1 &
 PIDS+=($!)
 for h in a b; do
-  ip netns exec "$P-$h" "${ENV[@]}" "$BTRL" worker --id "host$h/worker" --action-timeout 5 "${NET[@]}" >"$T/worker-$h.log" 2>&1 &
+  ip netns exec "$P-$h" "${ENV[@]}" "$BTRL" worker --id "host$h/worker" --action-timeout 5 "${NET[@]}" $(sec worker-$h) >"$T/worker-$h.log" 2>&1 &
   PIDS+=($!)
 done
-ip netns exec "$P-s" "${ENV[@]}" timeout 170 "$BTRL" sweep launch "$T/sweep.pbtxt" --wait "${NET[@]}" >/dev/null 2>"$T/net.err" &
+ip netns exec "$P-s" "${ENV[@]}" timeout 170 "$BTRL" sweep launch "$T/sweep.pbtxt" --wait "${NET[@]}" $(sec operator) >/dev/null 2>"$T/net.err" &
 LAUNCH=$!
 PIDS+=("$LAUNCH")
+
+if [ "$SECURE" = 1 ]; then
+  # From host c, which no sweep process announces itself to, while the sweep runs: `btrl sweep
+  # stop 999` is a round trip to the scheduler on host s that changes nothing (no sweep 999).
+  # With the peers and the operator's certificate it is answered (the scheduler learns of the
+  # client from its unicast announcement); without a certificate it is not; without the peers
+  # nothing is found (multicast is off, so its announcements reach nobody). That one goes first:
+  # once a client on host c has announced itself, the scheduler knows where host c is.
+  probe() {  # NAME ENV-ARGS... -- FLAGS...: runs the probe, sets rc and leaves its stderr in $T/NAME.err
+    local name=$1; shift
+    local envs=(); while [ "$1" != -- ]; do envs+=("$1"); shift; done; shift
+    ip netns exec "$P-c" env OPENBLAS_NUM_THREADS=1 BTRL_DDS_DOMAIN=$D "${envs[@]}" timeout 60 \
+      "$BTRL" sweep stop 999 --timeout 6 "${NET[@]}" "$@" >/dev/null 2>"$T/$name.err"
+    rc=$?
+  }
+  probe nopeers -- $(sec operator)
+  if [ "$rc" -eq 1 ] && grep -q "no scheduler answered" "$T/nopeers.err"; then
+    pass "without the peers the operator on host c finds nothing: multicast is off, discovery is the unicast peers"
+  else
+    fail "without peers: exit $rc, $(tail -2 "$T/nopeers.err")"
+  fi
+  probe nocert BTRL_DDS_PEERS=$PEERS --
+  if [ "$rc" -eq 1 ] && grep -q "no scheduler answered" "$T/nocert.err"; then
+    pass "a client without a certificate cannot reach the secure sweep across the links"
+  else
+    fail "client without a certificate: exit $rc, $(tail -2 "$T/nocert.err")"
+  fi
+  probe operator BTRL_DDS_PEERS=$PEERS -- $(sec operator)
+  if [ "$rc" -eq 2 ] && grep -qi "999" "$T/operator.err"; then
+    pass "with the peers and the operator's certificate, host c reaches the scheduler on host s by unicast discovery ('$(head -1 "$T/operator.err" | cut -c1-80)')"
+  else
+    fail "operator across the links: exit $rc, $(tail -2 "$T/operator.err")"
+  fi
+fi
 
 if [ "$FAULT" = 1 ]; then
   # Wait for host a to have done some work, then pull its cable.
@@ -161,23 +225,27 @@ if [ "$FAULT" = 1 ]; then
     sleep 0.1
   done
   ip -n "$SW" link set pa down
+  down_at=$(date +%s.%N)
   log "host a's link down after $(episodes_of "$T/net.db" hosta/worker) of its episodes"
   # Episodes committed per worker every 0.5 s while the link is down (the scheduler commits a
   # run's episodes in batches, with its checkpoints: the counts move in steps).
-  # Down for 9 s, or from 3 s on (the scheduler calls a worker silent after 2 s) as soon as the
-  # sweep is half done, so that enough of it is left for host a to rejoin whatever the load.
+  # Down for 9 s, or from 4 s on (the scheduler calls a worker silent after 2 s) as soon as 600 of
+  # the sweep's 4000 episodes are done, so that enough of it is left for host a to rejoin whatever
+  # the load (its episode in flight first waits out its 5 s action timeout).
   : >"$T/timeline"
-  for k in $(seq 1 18); do
+  for k in $(seq 1 40); do
     sleep 0.5
     echo "$k $(episodes_of "$T/net.db" hosta/worker) $(episodes_of "$T/net.db" hostb/worker)" >>"$T/timeline"
     done_eps=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['sweeps'][0]['episodes_done'])" "$T/net.db.status.json" 2>/dev/null)
-    [ "$k" -ge 6 ] && [ "${done_eps:-0}" -ge 1000 ] && break
+    down_s=$(python3 -c "import sys; print(int(float(sys.argv[2]) - float(sys.argv[1])))" "$down_at" "$(date +%s.%N)")
+    [ "$down_s" -ge 9 ] && break
+    [ "$down_s" -ge 4 ] && [ "${done_eps:-0}" -ge 600 ] && break
   done
   read -r _ a_still b_still < <(tail -1 "$T/timeline")
   read -r _ a_first b_first < <(head -1 "$T/timeline")
   a_reported=$(status_of "$T/net.db.status.json" hosta/worker episodes)
   ip -n "$SW" link set pa up
-  log "host a's link up; episodes (a/b) every 0.5 s while down: $(awk '{printf "%s/%s ", $2, $3}' "$T/timeline")"
+  log "host a's link up after $(python3 -c "import sys; print(round(float(sys.argv[2]) - float(sys.argv[1]), 1))" "$down_at" "$(date +%s.%N)") s; episodes (a/b) every 0.5 s while down: $(awk '{printf "%s/%s ", $2, $3}' "$T/timeline")"
   # Host a's traffic really went over the link: the scheduler stopped hearing host a's worker (its
   # heartbeats; over shared memory they would have gone on), not host b's, and host b's worker
   # took the work. (A worker caught mid-episode also logs that its action requests got no reply.)
@@ -201,7 +269,7 @@ fi
 
 if wait "$LAUNCH"; then
   NET_S=$((SECONDS - t0))
-  log "netns sweep (4 hosts$([ "$FAULT" = 1 ] && echo ", one link down 9 s")): ${NET_S} s"
+  log "netns sweep (4 hosts$([ "$FAULT" = 1 ] && echo ", one link down 9 s")$([ "$SECURE" = 1 ] && echo ", DDS-Security, unicast peers, no multicast")): ${NET_S} s"
   results "$T/net.db" >"$T/net.csv"
   if [ -s "$T/one.csv" ] && cmp -s "$T/one.csv" "$T/net.csv" && [ "$(wc -l <"$T/net.csv")" -gt 10 ]; then
     pass "the sweep across hosts equals the one-host sweep (curve and validation, $(wc -l <"$T/net.csv") rows)"
@@ -209,7 +277,7 @@ if wait "$LAUNCH"; then
     fail "the sweep across hosts differs from the one-host sweep: $(diff "$T/one.csv" "$T/net.csv" | head -6)"
   fi
   counts=$("$BTRL" sql --db "$T/net.db" --format csv "SELECT COUNT(*), COUNT(DISTINCT run_id || '/' || episode) FROM episodes" | tail -1)
-  [ "$counts" = "2000,2000" ] && pass "every episode committed once ($counts)" || fail "episodes (rows, distinct): $counts, expected 2000,2000"
+  [ "$counts" = "4000,4000" ] && pass "every episode committed once ($counts)" || fail "episodes (rows, distinct): $counts, expected 4000,4000"
 else
   fail "the sweep across hosts did not finish: $(tail -3 "$T/net.err") / scheduler: $(tail -3 "$T/scheduler.log")"
 fi

@@ -171,10 +171,11 @@ stop_up
 
 # 5. Stop, a scheduler SIGKILL while stopped, resume.
 d=$((BASE_DOMAIN + 15))
-start_up "$d" "$T/stop.db" 2
+start_up "$d" "$T/stop.db" 1  # one worker: the whole sweep takes about 2 s here
 episodes_in() { "$BTRL" sql --db "$T/stop.db" --format csv "SELECT COUNT(*) FROM episodes" 2>/dev/null | tail -1; }
 if timeout 60 "$BTRL" sweep launch "$T/three.pbtxt" --domain "$d" >/dev/null 2>"$T/stop.err"; then
-  for _ in $(seq 1 100); do [ "$(episodes_in)" -ge 60 ] 2>/dev/null && break; sleep 0.3; done
+  # Stopped right after the launch: on a quiet machine the 450 episodes take about 2 s with one
+  # worker (an episode here is 3 actions), so waiting for progress first can miss the sweep.
   "$BTRL" sweep stop 1 --domain "$d" >/dev/null 2>>"$T/stop.err" || fail "sweep stop: $(tail -2 "$T/stop.err")"
   kill -KILL "$(pid_of "btrl scheduler")" 2>/dev/null
   sleep 8  # btrl up restarts the scheduler; a stopped sweep must not move

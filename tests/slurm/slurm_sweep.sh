@@ -13,7 +13,9 @@
 #   3. a finished sweep submitted again runs nothing; one of the same name with another config is
 #      refused;
 #   4. an allocation with fewer cores than the learner slots asked for fails before anything starts,
-#      with a message naming the numbers.
+#      with a message naming the numbers;
+#   5. a discovery server together with DDS-Security is refused before anything starts.
+# The two-node job discovers by unicast peers (BTRL_DDS_PEERS from the nodes' NodeAddr).
 # DDS domains 80..99. Exit 77 (skipped) only when the Slurm or munge binaries are missing.
 # SLURM_TEST_KEEP=DIR keeps the job outputs, logs and databases (copied to DIR).
 # Usage: slurm_sweep.sh path/to/btrl
@@ -151,8 +153,9 @@ logs="$W/clean.db.logs/job-$job"
 if [ "$state" = COMPLETED ] && [ "$exit_code" = "0:0" ] && [ "$finished" = 2 ] && [ "$curve" -ge 8 ] 2>/dev/null &&
    [ "$evals" = 8 ] && grep -q "scheduler on btrl-n0" "$W/job-$job.out" &&
    grep -q "learner nodes: btrl-n1 ($CPUS cores: $CPUS slots, $((CPUS + 1)) workers)" "$W/job-$job.out" &&
-   grep -q "profile btrl_local" "$W/job-$job.out"; then
-  pass "sbatch -N2 btrl-sweep.sbatch: job $job COMPLETED in ${t_clean}s (scheduler on btrl-n0, learner + $((CPUS + 1)) workers on btrl-n1 through srun), 2 runs, $curve curve points, $evals validation episodes"
+   grep -q "profile btrl_local" "$W/job-$job.out" &&
+   grep -q "discovery by unicast announcements to BTRL_DDS_PEERS=127.0.0.1$" "$W/job-$job.out"; then
+  pass "sbatch -N2 btrl-sweep.sbatch: job $job COMPLETED in ${t_clean}s (scheduler on btrl-n0, learner + $((CPUS + 1)) workers on btrl-n1 through srun; DDS-Security, discovery by unicast to the nodes' NodeAddr), 2 runs, $curve curve points, $evals validation episodes"
 else
   fail "uninterrupted job $job: state $state, exit $exit_code, runs finished $finished, curve $curve, evals $evals: $(tail -5 "$W/job-$job.out" 2>/dev/null)"
 fi
@@ -246,6 +249,18 @@ if [ "$state" = FAILED ] && [ "$(job_field "$job" ExitCode)" = "2:0" ] &&
   pass "an allocation with fewer cores than learner slots: $(grep -o 'error: .*(one core each)' "$W/job-$job.out")"
 else
   fail "too few cores: $state $(job_field "$job" ExitCode): $(cat "$W/job-$job.out")"
+fi
+
+# 5. A discovery server with DDS-Security on is refused (Fast DDS 2.9's server cannot join the
+# security handshake; nothing would be discovered).
+job=$(SUBMIT_EXPORT=",BTRL_DDS_PROFILE=btrl_net,BTRL_DDS_DISCOVERY_SERVER=127.0.0.1:11811" submit "$W/ds.db" "$D" -N1 -w btrl-n0 -c "$CPUS")
+wait_job "$job" 60
+state="$JOB_STATE"
+if [ "$state" = FAILED ] && [ "$(job_field "$job" ExitCode)" = "2:0" ] &&
+   grep -q "error: a discovery server (127.0.0.1:11811) with DDS-Security on" "$W/job-$job.out" && [ ! -e "$W/ds.db" ]; then
+  pass "a discovery server together with DDS-Security is refused before anything starts, naming the ways out"
+else
+  fail "discovery server + security: $state $(job_field "$job" ExitCode): $(cat "$W/job-$job.out")"
 fi
 
 settle

@@ -53,13 +53,23 @@ class WorkerService::Impl {
 
   Status Init();
   Status Run(const std::atomic<bool>* stop);
+  // Seconds the scheduler may report this worker silent while it publishes its status, or the
+  // scheduler's sweep status (every 0.5 s) may stop arriving after it did, before the worker
+  // decides its DDS link is stale and re-creates its participant.
+  static constexpr double kStaleLinkS = 3.0;
+  static constexpr double kStatusGapS = 4.0;
 
  private:
   class RemotePolicy;
   class PendingSink;
 
+  // The participant, its writers and readers; discovery_timeout_s > 0 overrides the options'.
+  Status Connect(double discovery_timeout_s = 0);
   void OnAssignment(const msg::EpisodeAssignment& a);
   void OnReply(const msg::ActReply& r);
+  void OnSweepStatus(const msg::SweepStatus& s);
+  // Re-creates the participant when the scheduler has reported this worker silent for kStaleLinkS.
+  void RelinkIfStale();
   StatusOr<RunActors*> ActorsFor(const msg::EpisodeAssignment& a);
   void RunAssignment(const msg::EpisodeAssignment& a);
   // Sends `req` and waits for its reply (same lease and step), resending on RETRY.
@@ -75,6 +85,17 @@ class WorkerService::Impl {
   dds::Writer<msg::WorkerStatus> status_w_;
   std::atomic<bool> stop_{false};
   const std::atomic<bool>* external_stop_ = nullptr;
+  // Held by the status thread while it publishes and by RelinkIfStale while it swaps the participant.
+  std::mutex dds_mu_;
+  // When the scheduler's sweep status first listed this worker as not alive (0: it does not).
+  std::atomic<double> reported_silent_since_{0};
+  // When a sweep status last arrived on the current participant (0: none yet).
+  std::atomic<double> last_sweep_status_{0};
+  // After a re-creation: when to try again if still no sweep status has arrived (0: don't), and
+  // the wait after that one (doubling, up to 64 s).
+  double relink_retry_at_ = 0;
+  double relink_backoff_ = 0;
+  int relinks_ = 0;
 
   std::mutex mu_;
   std::condition_variable cv_;
@@ -102,8 +123,11 @@ StatusOr<std::unique_ptr<WorkerService>> WorkerService::Create(const WorkerOptio
   return std::unique_ptr<WorkerService>(new WorkerService(std::move(impl)));
 }
 
-Status WorkerService::Impl::Init() {
+Status WorkerService::Impl::Init() { return Connect(); }
+
+Status WorkerService::Impl::Connect(double discovery_timeout_s) {
   dds::DdsOptions d = options_.dds;
+  if (discovery_timeout_s > 0) d.discovery_timeout_s = std::min(d.discovery_timeout_s, discovery_timeout_s);
   d.name = "btrl worker " + options_.worker_id;
   BTRL_ASSIGN_OR_RETURN(dds_, dds::Participant::Create(d));
   BTRL_ASSIGN_OR_RETURN(request_w_, dds_->MakeWriter<msg::ActRequestPubSubType>(topics::kActRequest, "stream"));
@@ -113,7 +137,91 @@ Status WorkerService::Impl::Init() {
       topics::kAssign, "control", [this](const msg::EpisodeAssignment& a, const auto&) { OnAssignment(a); }));
   BTRL_RETURN_IF_ERROR(dds_->MakeReader<msg::ActReplyPubSubType>(
       topics::kActReply, "stream", [this](const msg::ActReply& r, const auto&) { OnReply(r); }));
+  // The scheduler's view of this worker, for RelinkIfStale. Optional: a DDS-Security identity
+  // issued before workers were granted the sweep status may not read it.
+  Status watch = dds_->MakeReader<msg::SweepStatusPubSubType>(
+      topics::kSweepStatus, "status", [this](const msg::SweepStatus& s, const auto&) { OnSweepStatus(s); });
+  if (!watch.ok() && relinks_ == 0) {
+    BTRL_LOG(WARNING) << "worker " << options_.worker_id << ": cannot read the sweep status (" << watch.message()
+                      << "); a stale DDS link after a network outage will not be noticed (re-issue the identity "
+                         "with `btrl pki issue`)";
+  }
   return Status::Ok();
+}
+
+void WorkerService::Impl::OnSweepStatus(const msg::SweepStatus& s) {
+  if (s.protocol() != msg::kProtocolVersion) return;
+  last_sweep_status_.store(service::MonotonicSeconds());
+  for (const msg::WorkerLoad& w : s.workers()) {
+    if (w.worker_id().to_string() != options_.worker_id) continue;
+    if (w.alive()) {
+      reported_silent_since_.store(0);
+    } else if (reported_silent_since_.load() == 0) {
+      reported_silent_since_.store(service::MonotonicSeconds());
+    }
+  }
+}
+
+// Fast DDS 2.9 with a discovery server: after a network outage longer than the participant lease
+// (5 s) the server and the scheduler drop this worker, but this worker need not drop them (the
+// server's lease is longer), so it keeps its old matches, never announces its endpoints again,
+// and stays unheard, and deaf to the scheduler, for good (tests/multihost/netns_sweep.sh saw
+// this with 6-10 s outages; a fresh participant on the same host was discovered at once). The
+// signs, seen from the worker: the scheduler's sweep status, which arrived every 0.5 s, stops
+// (kStatusGapS); or it arrives but lists this worker as not alive for kStaleLinkS while the worker
+// publishes its status every 200 ms. Then the worker builds a new participant, discovered afresh.
+// Only between episodes (an episode in flight fails on its action timeout first, and the
+// scheduler hands it out again). A participant made while the network is still down may not be
+// discovered when it returns (Fast DDS 2.9, as a client started before its server), so until a
+// sweep status arrives the worker re-creates it again after 8, 16, 32 and 64 s, then waits for
+// one. A false alarm (the last sweep ended, and its status with it) costs those re-creations.
+void WorkerService::Impl::RelinkIfStale() {
+  const double now = service::MonotonicSeconds();
+  const double since = reported_silent_since_.load();
+  const double last = last_sweep_status_.load();
+  if (last != 0) relink_retry_at_ = 0;  // heard again
+  const bool unheard = since != 0 && now - since >= kStaleLinkS;
+  const bool deaf = last != 0 && now - last >= kStatusGapS;
+  const bool retry = relink_retry_at_ != 0 && now >= relink_retry_at_;
+  if (!unheard && !deaf && !retry) return;
+  if (retry) {
+    relink_backoff_ *= 2;
+    relink_retry_at_ = relink_backoff_ > 64 ? 0 : now + relink_backoff_;
+  } else {
+    relink_backoff_ = 8;
+    relink_retry_at_ = now + relink_backoff_;
+  }
+  BTRL_LOG(WARNING) << "worker " << options_.worker_id << ": "
+                    << (unheard  ? "the scheduler has reported this worker silent for " + std::to_string(now - since) +
+                                       " s while it published its status"
+                        : deaf ? "no sweep status from the scheduler for " + std::to_string(now - last) + " s"
+                               : "still no sweep status since the DDS participant was re-created")
+                    << ": the DDS link looks stale (a network outage?); re-creating the DDS participant";
+  std::lock_guard<std::mutex> dds_lock(dds_mu_);
+  ++relinks_;
+  reported_silent_since_.store(0);
+  last_sweep_status_.store(0);
+  dds_.reset();  // its listeners are gone before anything else is
+  {
+    // The scheduler took back this worker's leases when it called it silent.
+    std::lock_guard<std::mutex> lock(mu_);
+    queue_.clear();
+  }
+  for (;;) {
+    // A short wait for the discovery server: a client made while the network is down is not seen
+    // to connect once it returns (Fast DDS 2.9), so a fresh attempt every few seconds rejoins sooner.
+    Status st = Connect(/*discovery_timeout_s=*/2);
+    if (st.ok()) break;
+    BTRL_LOG(WARNING) << "worker " << options_.worker_id << ": re-creating the DDS participant failed: "
+                      << st.message() << "; retrying in 1 s";
+    dds_.reset();
+    for (int i = 0; i < 10 && !stop_.load() && !(external_stop_ != nullptr && external_stop_->load()); ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    if (stop_.load() || (external_stop_ != nullptr && external_stop_->load())) return;
+  }
+  reported_silent_since_.store(0);
+  last_sweep_status_.store(0);
 }
 
 void WorkerService::Impl::OnAssignment(const msg::EpisodeAssignment& a) {
@@ -339,13 +447,18 @@ Status WorkerService::Impl::Run(const std::atomic<bool>* stop) {
   auto stopped = [&] { return stop_.load() || (stop != nullptr && stop->load()); };
   std::thread status([&] {
     while (!stopped()) {
-      PublishStatus();
+      {
+        std::lock_guard<std::mutex> dds_lock(dds_mu_);
+        if (dds_ != nullptr) PublishStatus();
+      }
       for (int i = 0; i < 4 && !stopped(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
   });
   BTRL_LOG(INFO) << "worker " << options_.worker_id << " on DDS domain " << options_.dds.domain_id;
   busy_window_start_ = service::MonotonicSeconds();
   while (!stopped()) {
+    RelinkIfStale();
+    if (dds_ == nullptr) break;  // stopped while re-creating it
     msg::EpisodeAssignment a;
     {
       std::unique_lock<std::mutex> lock(mu_);
