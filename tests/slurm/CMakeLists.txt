@@ -5,5 +5,5 @@ if(NOT BTRL_BUILD_TESTS)
   return()
 endif()
 add_test(NAME slurm_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_sweep.sh $<TARGET_FILE:btrl>)
-set_tests_properties(slurm_sweep PROPERTIES LABELS "heavy" TIMEOUT 420 SKIP_RETURN_CODE 77
+set_tests_properties(slurm_sweep PROPERTIES LABELS "heavy" TIMEOUT 900 SKIP_RETURN_CODE 77
   ENVIRONMENT "OPENBLAS_NUM_THREADS=1;OMP_NUM_THREADS=1")

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # deploy/slurm/btrl-sweep.sbatch on a real Slurm: a private Slurm 22.05 cluster of two nodes on
 # this machine (tests/slurm/private_cluster.sh: munged, slurmctld and a slurmd per node on
-# localhost with their own key, config, state and ports) runs a tiny sweep with DDS-Security on:
+# localhost with their own key, config, state and ports) runs the README's quick sweep
+# (deploy/configs/quick.pbtxt: 10 runs, 3000 episodes) with DDS-Security on:
 #   1. submitted on two nodes, it finishes (COMPLETED, exit 0): the scheduler on btrl-n0, the
 #      learner and workers on btrl-n1 through srun, every run's curve and
 #      validation in the database, per-process logs and an identity per process; the scheduler
@@ -81,18 +82,7 @@ if ! cluster_start "$T/slurm" "$PORT" 2; then
 fi
 pass "private Slurm cluster: munged, slurmctld :$PORT, slurmd :$((PORT + 1)) and :$((PORT + 2)), nodes btrl-n0 and btrl-n1 idle with $CPUS CPUs each"
 
-cat >"$W/tiny.pbtxt" <<'CFG'
-name: "slurm-tiny"
-task: "obstacle2d"
-methods: ["bt-sac"]
-num_contexts: [2, 3]
-num_seeds: 1
-base_seed: 5
-episodes: 120
-checkpoint_every: 20
-evaluation { eval_every: 20 num_validation: 4 }
-sac { batch_size: 32 learning_starts: 20 hidden: [32, 32] }
-CFG
+QUICK="$(readlink -f "$HERE/../../deploy/configs/quick.pbtxt")"
 
 # submit DB DOMAIN [sbatch options...] -> job id
 submit() {
@@ -100,7 +90,7 @@ submit() {
   shift 2
   sbatch --parsable -D "$W" -o "$W/job-%j.out" "$@" \
     --export="ALL,BTRL_BIN=$BTRL,BTRL_DB=$db,BTRL_DDS_DOMAIN=$domain,BTRL_DDS_SECURITY=$W/pki${SUBMIT_EXPORT:-}" \
-    "$SBATCH_SCRIPT" "${SUBMIT_CONFIG:-$W/tiny.pbtxt}"
+    "$SBATCH_SCRIPT" "${SUBMIT_CONFIG:-$QUICK}"
 }
 results() {  # DB -> curve and evaluation rows without run ids
   "$BTRL" sql --db "$1" --format csv \
@@ -142,7 +132,7 @@ if [ "$rc_op" -ne 1 ] && [ "$rc" -eq 1 ] && grep -q "no scheduler answered" "$W/
 else
   fail "operator exit $rc_op ($(cat "$W/operator.err")), client without a certificate exit $rc ($(cat "$W/intruder.err" "$W/intruder.out"))"
 fi
-wait_job "$job" 170
+wait_job "$job" 400
 state="$JOB_STATE"
 t_clean=$((SECONDS - t0))
 exit_code=$(job_field "$job" ExitCode)
@@ -150,12 +140,12 @@ finished=$(count "$W/clean.db" "SELECT COUNT(*) FROM runs WHERE status = 'finish
 curve=$(count "$W/clean.db" "SELECT COUNT(*) FROM curve")
 evals=$(count "$W/clean.db" "SELECT COUNT(*) FROM evaluations")
 logs="$W/clean.db.logs/job-$job"
-if [ "$state" = COMPLETED ] && [ "$exit_code" = "0:0" ] && [ "$finished" = 2 ] && [ "$curve" -ge 8 ] 2>/dev/null &&
-   [ "$evals" = 8 ] && grep -q "scheduler on btrl-n0" "$W/job-$job.out" &&
+if [ "$state" = COMPLETED ] && [ "$exit_code" = "0:0" ] && [ "$finished" = 10 ] && [ "$curve" -ge 30 ] 2>/dev/null &&
+   [ "$evals" -ge 10 ] && grep -q "scheduler on btrl-n0" "$W/job-$job.out" &&
    grep -q "learner nodes: btrl-n1 ($CPUS cores: $CPUS slots, $((CPUS + 1)) workers)" "$W/job-$job.out" &&
    grep -q "profile btrl_local" "$W/job-$job.out" &&
    grep -q "discovery by unicast announcements to BTRL_DDS_PEERS=127.0.0.1$" "$W/job-$job.out"; then
-  pass "sbatch -N2 btrl-sweep.sbatch: job $job COMPLETED in ${t_clean}s (scheduler on btrl-n0, learner + $((CPUS + 1)) workers on btrl-n1 through srun; DDS-Security, discovery by unicast to the nodes' NodeAddr), 2 runs, $curve curve points, $evals validation episodes"
+  pass "sbatch -N2 btrl-sweep.sbatch: job $job COMPLETED in ${t_clean}s (scheduler on btrl-n0, learner + $((CPUS + 1)) workers on btrl-n1 through srun; DDS-Security, discovery by unicast to the nodes' NodeAddr), 10 runs of the quick sweep, $curve curve points, $evals validation episodes"
 else
   fail "uninterrupted job $job: state $state, exit $exit_code, runs finished $finished, curve $curve, evals $evals: $(tail -5 "$W/job-$job.out" 2>/dev/null)"
 fi
@@ -188,7 +178,7 @@ scancel "$job"
 wait_job "$job" 60
 state="$JOB_STATE"
 if settle; then
-  pass "scancel of job $job ($episodes of 240 episodes committed): $state, no btrl process left"
+  pass "scancel of job $job ($episodes of 3000 episodes committed): $state, no btrl process left"
 else
   fail "after scancel of $job: still running: $(squeue -h 2>/dev/null) / $(mine | xargs -r ps -o pid,args -p)"
 fi
@@ -204,7 +194,7 @@ unfinished=$(count "$W/cut.db" "SELECT COUNT(*) FROM sweeps WHERE finished_at IS
 [ "$unfinished" = 1 ] || fail "the cancelled sweep should be unfinished in the database (got $unfinished unfinished)"
 
 job2=$(submit "$W/cut.db" $((D + 2)) -N1 -w btrl-n0 -c "$CPUS") || fail "sbatch refused the resubmission"
-wait_job "$job2" 170
+wait_job "$job2" 400
 state="$JOB_STATE"
 results "$W/cut.db" >"$W/cut.csv"
 sweeps=$(count "$W/cut.db" "SELECT COUNT(*) FROM sweeps")
@@ -228,12 +218,12 @@ else
 fi
 
 # ... and the same sweep name with another config is refused.
-sed 's/^episodes: 120$/episodes: 160/' "$W/tiny.pbtxt" >"$W/tiny-changed.pbtxt"
-job=$(SUBMIT_CONFIG="$W/tiny-changed.pbtxt" submit "$W/clean.db" $((D + 3)) -N1 -w btrl-n0 -c "$CPUS")
+sed 's/^episodes: 300$/episodes: 301/' "$QUICK" >"$W/quick-changed.pbtxt"
+job=$(SUBMIT_CONFIG="$W/quick-changed.pbtxt" submit "$W/clean.db" $((D + 3)) -N1 -w btrl-n0 -c "$CPUS")
 wait_job "$job" 60
 state="$JOB_STATE"
 if [ "$state" = FAILED ] && [ "$(job_field "$job" ExitCode)" = "2:0" ] &&
-   grep -q "already holds a sweep 'slurm-tiny' (id 1) with a different config" "$W/job-$job.out"; then
+   grep -q "already holds a sweep 'quick' (id 1) with a different config" "$W/job-$job.out"; then
   pass "the same sweep name with a different config is refused, naming the database and the sweep"
 else
   fail "changed config: $state $(job_field "$job" ExitCode): $(cat "$W/job-$job.out")"
