@@ -43,3 +43,17 @@ add_library(btrl_dds_types ${BTRL_DDS_SRCS})
 target_link_libraries(btrl_dds_types PUBLIC fastrtps fastcdr)
 target_include_directories(btrl_dds_types PUBLIC ${PROJECT_BINARY_DIR})
 target_compile_options(btrl_dds_types PRIVATE -w)
+
+# btrl_robot_bridge_types: the robot bridge's DDS messages (idl/dds/robot_bridge.idl,
+# docs/robot-bridge.md), generated like btrl.idl (include "idl/dds/robot_bridgePubSubTypes.h").
+set(BTRL_BRIDGE_SRCS ${BTRL_DDS_OUT}/robot_bridge.cxx ${BTRL_DDS_OUT}/robot_bridgePubSubTypes.cxx)
+add_custom_command(
+  OUTPUT ${BTRL_BRIDGE_SRCS} ${BTRL_DDS_OUT}/robot_bridge.h ${BTRL_DDS_OUT}/robot_bridgePubSubTypes.h
+  COMMAND ${FASTDDSGEN} -replace -d ${BTRL_DDS_OUT} ${PROJECT_SOURCE_DIR}/idl/dds/robot_bridge.idl
+  DEPENDS ${PROJECT_SOURCE_DIR}/idl/dds/robot_bridge.idl
+  COMMENT "fastddsgen idl/dds/robot_bridge.idl"
+  VERBATIM)
+add_library(btrl_robot_bridge_types ${BTRL_BRIDGE_SRCS})
+target_link_libraries(btrl_robot_bridge_types PUBLIC fastrtps fastcdr)
+target_include_directories(btrl_robot_bridge_types PUBLIC ${PROJECT_BINARY_DIR})
+target_compile_options(btrl_robot_bridge_types PRIVATE -w)
