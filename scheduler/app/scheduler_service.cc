@@ -31,6 +31,7 @@
 #include "services/config/sweep_config.h"
 #include "services/train/run_options.h"
 #include "services/train/run_setup.h"
+#include "workers/sim/task.h"
 #include "storage/result_reader.h"
 #include "storage/result_store.h"
 
@@ -86,7 +87,16 @@ struct WorkerState {
   uint64_t episodes_done = 0;
   double busy = 0;
   bool alive = true;
+  bool hardware = false;           // a robot: only the hardware tasks it announces
+  std::set<std::string> tasks;     // announced; empty: any simulated task (an older worker)
 };
+
+// Whether worker `w` may run an episode of `task`: a hardware task (pivoting-hw) only on a hardware
+// worker announcing it, a simulated task only on a simulation worker that has it.
+bool Serves(const WorkerState& w, const std::string& task) {
+  if (sim::IsHardwareTask(task)) return w.hardware && w.tasks.contains(task);
+  return !w.hardware && (w.tasks.empty() || w.tasks.contains(task));
+}
 
 struct LearnerView {
   uint64_t incarnation = 0;
@@ -404,6 +414,9 @@ void SchedulerService::Impl::Handle(const msg::WorkerStatus& s) {
   w.alive = true;
   w.episodes_done = s.episodes_done();
   w.busy = s.busy_fraction();
+  w.hardware = s.hardware();
+  w.tasks.clear();
+  for (const auto& t : s.tasks()) w.tasks.insert(t.to_string());
 }
 
 void SchedulerService::Impl::Handle(const msg::LearnerStatus& s) {
@@ -452,6 +465,12 @@ void SchedulerService::Impl::Handle(const msg::EpisodeSummary& s) {
     r.progress->Lost(lease.item);
     train_lost_ |= lease.item.kind == WorkKind::kTrain;
     r.last_error = s.error().to_string();
+    if (s.aborted()) {
+      // A hardware episode the operator or a lost robot bridge stopped: not the run's fault.
+      BTRL_LOG(INFO) << "scheduler: run " << r.id << ": episode aborted on " << s.worker_id().to_string() << ": "
+                     << s.error().to_string() << "; it goes out again";
+      return;
+    }
     if (++r.failures[lease.item] >= options_.max_item_failures) {
       FailRun(r, "an episode failed " + std::to_string(options_.max_item_failures) + " times; last: " + s.error().to_string());
     }
@@ -691,8 +710,10 @@ void SchedulerService::Impl::Assign(double now) {
     if (r.phase == RunState::kPlaced && r.ready && !sweeps_[r.sweep_id].stopped) ready.push_back(&r);
   }
   if (ready.empty()) return;
+  bool sim_exhausted = false;  // a simulation worker found nothing: no other one will
   for (auto& [wid, w] : workers_) {
     if (!w.alive || w.lease != 0) continue;
+    if (!w.hardware && sim_exhausted) continue;
     // Evaluation work first (it runs in parallel), then each run's next training episode, then the
     // episodes leased ahead (their workers wait at the learner), round-robin over runs.
     RunState* pick = nullptr;
@@ -700,6 +721,7 @@ void SchedulerService::Impl::Assign(double now) {
     for (int pass = 0; pass < 3 && pick == nullptr; ++pass) {
       for (size_t k = 0; k < ready.size() && pick == nullptr; ++k) {
         RunState* r = ready[(rr_ + k) % ready.size()];
+        if (!Serves(w, r->options.task.name)) continue;
         std::optional<WorkItem> next;
         if (pass == 0) {
           auto items = r->progress->Ready(1);
@@ -713,7 +735,11 @@ void SchedulerService::Impl::Assign(double now) {
         item = *next;
       }
     }
-    if (pick == nullptr) return;
+    if (pick == nullptr) {
+      // Workers differ in the tasks they serve (a robot takes only its own): look at the others.
+      if (!w.hardware) sim_exhausted = true;
+      continue;
+    }
     ++rr_;
     const uint64_t lease_id = next_lease_++ ^ (incarnation_ << 32);
     msg::EpisodeAssignment a;

@@ -2,8 +2,8 @@
 # LibTorch: `btrl` (everything but training) and `btrl-ml` (train, bench, learner), which btrl execs.
 add_library(btrl_cli_light common.cc flags.cc query_command.cc db_command.cc config_command.cc
   rollout_command.cc sweep_command.cc scheduler_command.cc worker_command.cc up_command.cc report_command.cc bench_dds_command.cc
-  export_command.cc pki_command.cc)
-target_link_libraries(btrl_cli_light PUBLIC btrl_scheduler btrl_worker_app btrl_run_setup btrl_sim btrl_storage
+  export_command.cc pki_command.cc robot_sim_command.cc hw_command.cc)
+target_link_libraries(btrl_cli_light PUBLIC btrl_scheduler btrl_worker_app btrl_robot_sim btrl_run_setup btrl_sim btrl_storage
   btrl_config btrl_report btrl_dds btrl_dds_security btrl_pki btrl_common)
 
 add_library(btrl_cli_ml train_command.cc bench_command.cc learner_command.cc)

@@ -21,6 +21,8 @@ int SchedulerCommand(const std::vector<std::string>& args);  // btrl scheduler
 int LearnerCommand(const std::vector<std::string>& args);    // btrl learner (btrl-ml)
 int WorkerCommand(const std::vector<std::string>& args);     // btrl worker
 int BenchDdsCommand(const std::vector<std::string>& args);   // btrl bench-dds
+int RobotSimCommand(const std::vector<std::string>& args);   // btrl robot-sim (docs/robot-bridge.md)
+int HwCommand(const std::vector<std::string>& args);         // btrl hw ready|abort (a hardware worker's operator)
 
 // btrl export --tree FILE [--theta ...]: a tree stock BehaviorTree.CPP loads (export_command.cc).
 int ExportCommand(const std::vector<std::string>& args);

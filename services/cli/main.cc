@@ -72,6 +72,8 @@ int main(int argc, char** argv) {
   if (command == "report") return btrl::cli::ReportCommand(args);
   if (command == "bench-dds") return btrl::cli::BenchDdsCommand(args);
   if (command == "pki") return btrl::cli::PkiCommand(args);
+  if (command == "robot-sim") return btrl::cli::RobotSimCommand(args);
+  if (command == "hw") return btrl::cli::HwCommand(args);
   std::fprintf(stderr, "btrl: unknown command '%s'\n%s", command.c_str(), kUsage);
   return 2;
 }

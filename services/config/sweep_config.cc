@@ -12,7 +12,8 @@
 namespace btrl::config {
 namespace {
 
-constexpr const char* kTasks[] = {"obstacle2d", "obstacle2d-forbidden"};
+constexpr const char* kTasks[] = {"obstacle2d", "obstacle2d-forbidden", "pivoting-sim", "pivoting-hw"};
+constexpr const char* kTrainingSets[] = {"pi_i", "pi_es", "pi_el"};
 constexpr const char* kMethods[] = {"bt-sac", "bt-sac-episode", "sac"};
 
 // Collects the first syntax error with its position.
@@ -183,6 +184,21 @@ Status ValidateSweepConfig(const SweepConfig& raw) {
     return Bad("context_order", "'" + c.context_order() + "' is not an order; allowed: uniform, cycle");
   }
   BTRL_RETURN_IF_ERROR(IntIn("max_policy_lag", c.max_policy_lag(), 0, 1000));
+  const bool pivoting = c.task() == "pivoting-sim" || c.task() == "pivoting-hw";
+  if (pivoting) {
+    if (c.has_training_set() && !OneOf(c.training_set(), kTrainingSets)) {
+      return Bad("training_set", "'" + c.training_set() + "' is not a training set; allowed: " +
+                                     Allowed(kTrainingSets, std::size(kTrainingSets)));
+    }
+    if (c.num_contexts_size() != 1 || c.num_contexts(0) != 4) {
+      return Bad("num_contexts", c.task() + " trains on a named set of 4 boxes (training_set): list [4]");
+    }
+    if (c.num_actions_size() != 1 || c.num_actions(0) != 3) {
+      return Bad("num_actions", c.task() + " has K = 3 parameterized motions: list [3] or leave it out");
+    }
+  } else if (c.has_training_set()) {
+    return Bad("training_set", c.task() + " samples its training contexts; it has no named training set");
+  }
   const EvaluationConfig& e = c.evaluation();
   if (e.eval_every() < 0 || e.eval_every() > c.episodes()) {
     return Bad("evaluation.eval_every", std::to_string(e.eval_every()) +

@@ -61,9 +61,9 @@ struct BadCase {
 TEST(SweepConfigTest, EachBadFieldIsNamedWithWhatIsAllowed) {
   const std::string valid = "task: \"obstacle2d\" methods: \"bt-sac\" num_contexts: 5 ";
   const BadCase cases[] = {
-      {"", "methods: \"bt-sac\" num_contexts: 5", "task: required; allowed: obstacle2d, obstacle2d-forbidden"},
+      {"", "methods: \"bt-sac\" num_contexts: 5", "task: required; allowed: obstacle2d, obstacle2d-forbidden, pivoting-sim, pivoting-hw"},
       {"", "task: \"pivot\" methods: \"bt-sac\" num_contexts: 5",
-       "task: 'pivot' is not a task; allowed: obstacle2d, obstacle2d-forbidden"},
+       "task: 'pivot' is not a task; allowed: obstacle2d, obstacle2d-forbidden, pivoting-sim, pivoting-hw"},
       {"", "task: \"obstacle2d\" num_contexts: 5", "methods: required: one or more of bt-sac, bt-sac-episode, sac"},
       {"methods: \"ppo\"", nullptr, "methods[1]: 'ppo' is not a method; allowed: bt-sac, bt-sac-episode, sac"},
       {"methods: \"bt-sac\"", nullptr, "methods[1]: 'bt-sac' is listed twice"},
@@ -109,6 +109,30 @@ TEST(SweepConfigTest, EachBadFieldIsNamedWithWhatIsAllowed) {
     EXPECT_EQ(loaded.status().code(), StatusCode::kInvalidArgument);
     EXPECT_EQ(loaded.status().message(), std::string("cfg: ") + c.expected) << text;
   }
+}
+
+TEST(SweepConfigTest, PivotingTasksTakeANamedTrainingSetOfFourBoxes) {
+  for (const char* task : {"pivoting-sim", "pivoting-hw"}) {
+    const std::string ok = std::string("task: \"") + task +
+                           "\" methods: [\"bt-sac\"] num_contexts: [4] training_set: \"pi_es\" context_order: \"cycle\"";
+    auto loaded = SweepConfigFromText(ok, "p.pbtxt");
+    ASSERT_TRUE(loaded.ok()) << loaded.status();
+    EXPECT_EQ(loaded->config.training_set(), "pi_es");
+    auto bad_set = SweepConfigFromText(std::string("task: \"") + task +
+                                           "\" methods: [\"bt-sac\"] num_contexts: [4] training_set: \"pi_x\"",
+                                       "p.pbtxt");
+    ASSERT_FALSE(bad_set.ok());
+    EXPECT_NE(bad_set.status().message().find("training_set: 'pi_x' is not a training set; allowed: pi_i, pi_es, pi_el"),
+              std::string::npos)
+        << bad_set.status();
+    auto bad_n = SweepConfigFromText(std::string("task: \"") + task + "\" methods: [\"bt-sac\"] num_contexts: [5]", "p.pbtxt");
+    ASSERT_FALSE(bad_n.ok());
+    EXPECT_NE(bad_n.status().message().find("num_contexts"), std::string::npos) << bad_n.status();
+  }
+  auto obstacle = SweepConfigFromText("task: \"obstacle2d\" methods: [\"bt-sac\"] num_contexts: [4] training_set: \"pi_i\"",
+                                      "o.pbtxt");
+  ASSERT_FALSE(obstacle.ok());
+  EXPECT_NE(obstacle.status().message().find("no named training set"), std::string::npos) << obstacle.status();
 }
 
 TEST(SweepConfigTest, SyntaxErrorsGiveFileLineAndColumn) {

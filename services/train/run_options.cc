@@ -10,6 +10,7 @@ StatusOr<TrainOptions> TrainOptionsFor(const config::SweepConfig& c,
   o.task.name = spec.task;
   o.task.num_actions = spec.num_actions;
   o.task.tree_file = c.tree_file();
+  o.task.training_set = c.training_set();
   o.method = spec.method;
   o.num_contexts = spec.num_contexts;
   o.one_hot_index = c.one_hot_index();
@@ -56,6 +57,7 @@ config::SweepConfig SweepConfigFor(const TrainOptions& o, int checkpoint_every) 
   c.set_episodes(o.episodes);
   c.add_num_actions(o.task.num_actions);
   c.set_tree_file(o.task.tree_file);
+  if (!o.task.training_set.empty()) c.set_training_set(o.task.training_set);  // unset keeps older fingerprints
   c.mutable_evaluation()->set_eval_every(o.eval_every);
   c.mutable_evaluation()->set_num_validation(o.num_validation);
   c.mutable_evaluation()->set_validation_seed(o.validation_seed);

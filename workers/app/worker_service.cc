@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
@@ -49,7 +50,11 @@ struct RunActors {
 class WorkerService::Impl {
  public:
   explicit Impl(const WorkerOptions& o) : options_(o) {}
-  ~Impl() { dds_.reset(); }
+  ~Impl() {
+    actors_.clear();  // their worlds use hw_'s robot
+    hw_.reset();
+    dds_.reset();
+  }
 
   Status Init();
   Status Run(const std::atomic<bool>* stop);
@@ -83,6 +88,7 @@ class WorkerService::Impl {
   std::atomic<bool> cancel_current_{false};
   std::optional<msg::ActReply> reply_;
   std::list<RunActors> actors_;  // most recent first
+  std::unique_ptr<HardwareSession> hw_;  // a hardware worker's robot and operator
   uint64_t episodes_done_ = 0;
   double busy_since_ = 0, busy_total_ = 0, busy_window_start_ = 0;
   double busy_fraction_ = 0;
@@ -106,6 +112,9 @@ Status WorkerService::Impl::Init() {
   dds::DdsOptions d = options_.dds;
   d.name = "btrl worker " + options_.worker_id;
   BTRL_ASSIGN_OR_RETURN(dds_, dds::Participant::Create(d));
+  if (options_.hardware.has_value()) {
+    BTRL_ASSIGN_OR_RETURN(hw_, HardwareSession::Open(*options_.hardware, options_.dds, options_.worker_id, &stop_));
+  }
   BTRL_ASSIGN_OR_RETURN(request_w_, dds_->MakeWriter<msg::ActRequestPubSubType>(topics::kActRequest, "stream"));
   BTRL_ASSIGN_OR_RETURN(summary_w_, dds_->MakeWriter<msg::EpisodeSummaryPubSubType>(topics::kEpisodeSummary, "control"));
   BTRL_ASSIGN_OR_RETURN(status_w_, dds_->MakeWriter<msg::WorkerStatusPubSubType>(topics::kWorkerStatus, "status"));
@@ -250,7 +259,13 @@ StatusOr<RunActors*> WorkerService::Impl::ActorsFor(const msg::EpisodeAssignment
   BTRL_ASSIGN_OR_RETURN(train::TrainOptions o, train::TrainOptionsFromCell(cell));
   RunActors r;
   r.run_id = a.run_id();
+  if (hw_ == nullptr && sim::IsHardwareTask(o.task.name)) {
+    return FailedPreconditionError("task " + o.task.name + " runs only on a hardware worker");
+  }
   BTRL_ASSIGN_OR_RETURN(r.setup, train::BuildRunSetup(o));
+  if (hw_ != nullptr) {
+    BTRL_ASSIGN_OR_RETURN(r.setup.task, hw_->MakeTask(o.task));
+  }
   BTRL_ASSIGN_OR_RETURN(r.actor, r.setup.method->NewActor(*r.setup.task, {.one_hot_index = o.one_hot_index}));
   actors_.push_front(std::move(r));
   while (actors_.size() > 8) actors_.pop_back();
@@ -272,6 +287,10 @@ void WorkerService::Impl::RunAssignment(const msg::EpisodeAssignment& a) {
   s.eval_version(a.eval_version());
   s.context_index(a.context_index());
   auto fail = [&](const Status& st) {
+    if (hw_ != nullptr && !s.aborted()) {
+      // Whatever failed (a learner error, the context), the robot must not keep moving.
+      hw_->robot().StopBecause("the episode failed: " + st.message());
+    }
     s.failed(true);
     s.error(st.ToString().substr(0, 511));
     s.wall_ms((service::MonotonicSeconds() - t0) * 1000);
@@ -295,7 +314,23 @@ void WorkerService::Impl::RunAssignment(const msg::EpisodeAssignment& a) {
   const bool train = a.mode() == msg::MODE_TRAIN;
   PendingSink sink;
   RemotePolicy policy(this, base, train ? &sink : nullptr);
+  if (hw_ != nullptr) {
+    char what[160];
+    std::snprintf(what, sizeof(what), "run %lld %s %lld", static_cast<long long>(a.run_id()),
+                  train ? "training episode" : "evaluation on context",
+                  static_cast<long long>(train ? a.episode() : a.context_index()));
+    hw_->BeginEpisode(&cancel_current_, what);
+  }
   auto r = (*actors)->actor->Run(c, policy, train ? &sink : nullptr, &cancel_current_);
+  if (hw_ != nullptr) {
+    const std::string outcome = r.ok() ? std::string(tasks::OutcomeName(r->outcome)) : r.status().ToString();
+    if (auto abort = hw_->EndEpisode(outcome, r.ok() ? r->reason : r.status().message())) {
+      // Nothing of it is recorded: the learner is not told the episode ended, the scheduler gets
+      // a failed summary marked aborted and hands the episode out again.
+      s.aborted(true);
+      return fail(CancelledError("aborted on hardware: " + *abort));
+    }
+  }
   if (!r.ok()) return fail(r.status());
   if (train) {
     msg::ActRequest end = base;
@@ -323,8 +358,14 @@ void WorkerService::Impl::PublishStatus() {
   s.incarnation(incarnation_);
   s.host(service::HostName());
   s.pid(static_cast<uint32_t>(getpid()));
-  for (const std::string& t : sim::SimTasks().names()) s.tasks().push_back(t);
-  s.hardware(false);
+  if (hw_ != nullptr) {
+    for (const std::string& t : hw_->tasks()) s.tasks().push_back(t);
+  } else {
+    for (const std::string& t : sim::SimTasks().names()) {
+      if (!sim::IsHardwareTask(t)) s.tasks().push_back(t);
+    }
+  }
+  s.hardware(hw_ != nullptr);
   {
     std::lock_guard<std::mutex> lock(mu_);
     s.lease_id(current_lease_);

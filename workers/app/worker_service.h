@@ -8,16 +8,24 @@
 // timeout is halted (the tree's running motion stops) and reported failed with the reason; the
 // scheduler assigns it again, and the learner's per-episode cache makes the repeat exact.
 //
+// With `hardware` set it is a hardware worker (workers/app/hardware_session.h): it announces
+// only the hardware tasks (pivoting-hw) with `hardware` true, runs their episodes on the robot
+// behind the robot bridge with the operator in the loop, and reports an aborted episode (operator
+// abort, silent bridge) as failed with `aborted` set, which the scheduler hands out again without
+// counting it against the run. A simulation worker never announces a hardware task.
+//
 // Thread safety: Run() blocks until the stop flag; DDS callbacks only queue work.
 #pragma once
 
 #include <atomic>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/common/status.h"
 #include "services/common/dds.h"
+#include "workers/app/hardware_session.h"
 
 namespace btrl::worker {
 
@@ -25,6 +33,7 @@ struct WorkerOptions {
   std::string worker_id;        // empty: "<host>/worker-<pid>"
   dds::DdsOptions dds;
   double action_timeout_s = 30; // no reply for this long: the learner is gone, the episode fails
+  std::optional<HardwareOptions> hardware;  // set: a hardware worker on this robot
 };
 
 class WorkerService {

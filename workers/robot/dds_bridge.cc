@@ -35,7 +35,7 @@ class DdsBridge::Transport final : public BridgeTransport {
     m.protocol(bmsg::kRobotBridgeVersion);
     m.robot_id(robot_id_);
     m.worker_id(worker_id_);
-    m.sequence(sequence);
+    m.sequence_number(sequence);
     m.stamp_micros(stamp);
     m.goal().x(c.goal.x);
     m.goal().z(c.goal.z);
@@ -49,7 +49,7 @@ class DdsBridge::Transport final : public BridgeTransport {
     m.protocol(bmsg::kRobotBridgeVersion);
     m.robot_id(robot_id_);
     m.worker_id(worker_id_);
-    m.sequence(sequence);
+    m.sequence_number(sequence);
     m.stamp_micros(stamp);
     m.reason(reason.substr(0, 255));
     if (!stop_w.Write(m)) return UnavailableError("could not publish a stop to robot '" + robot_id_ + "'");
@@ -60,7 +60,7 @@ class DdsBridge::Transport final : public BridgeTransport {
     m.protocol(bmsg::kRobotBridgeVersion);
     m.robot_id(robot_id_);
     m.worker_id(worker_id_);
-    m.sequence(sequence);
+    m.sequence_number(sequence);
     m.box_length(length);
     m.box_mass(mass);
     m.finger().x(finger.x);
@@ -107,7 +107,7 @@ StatusOr<std::unique_ptr<DdsBridge>> DdsBridge::Open(const DdsBridgeOptions& o, 
         s.state.velocity = {m.velocity().x(), m.velocity().z()};
         s.state.force = {m.force().x(), m.force().z()};
         s.state.stamp_micros = m.stamp_micros();
-        s.sequence = m.sequence();
+        s.sequence = m.sequence_number();
         s.command_sequence = m.command_sequence();
         s.command_stamp_micros = m.command_stamp_micros();
         s.stopped = m.stopped();

@@ -29,3 +29,7 @@ btrl_test(NAME pivoting_test SOURCES pivoting_test.cc LIBS btrl_sim TIMEOUT 120)
 # Real-time factor of the pivoting scene at 1 kHz and the wall cost of one episode.
 add_executable(pivoting_bench pivoting_bench.cc)
 target_link_libraries(pivoting_bench PRIVATE btrl_sim)
+
+# btrl_robot_sim: `btrl robot-sim`, the pivoting scene in real time behind the robot bridge.
+add_library(btrl_robot_sim robot_sim.cc)
+target_link_libraries(btrl_robot_sim PUBLIC btrl_sim btrl_robot_dds btrl_dds)

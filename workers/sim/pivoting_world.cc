@@ -1,8 +1,11 @@
 #include "workers/sim/pivoting_world.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+
+#include "core/common/logging.h"
 
 namespace btrl::sim {
 
@@ -21,12 +24,29 @@ std::string Degrees(double rad) {
 PivotingWorld::PivotingWorld(PivotingOptions options)
     : options_(options), scene_(options.physics), safe_(scene_, clock_, options.limits) {}
 
+PivotingWorld::PivotingWorld(PivotingOptions options, PivotingHardware hardware)
+    : options_(options),
+      scene_(options.physics),
+      hw_(std::move(hardware)),
+      safe_(*hw_->robot, *hw_->clock, options.limits) {
+  BTRL_CHECK(hw_->robot != nullptr && hw_->clock != nullptr && hw_->prepare && hw_->box_tilt && hw_->sleep_until)
+      << "PivotingHardware needs every member";
+}
+
+double PivotingWorld::box_tilt() const { return hw_ ? last_tilt_ : scene_.box_tilt(); }
+
 Status PivotingWorld::Reset(const tasks::Context& c) {
   BTRL_RETURN_IF_ERROR(piv::SetupSpace().Validate(c));
   BTRL_ASSIGN_OR_RETURN(const int box, piv::BoxIndex(c[0]));
   const double length = piv::kBoxLengths[box];
-  scene_.Reset(length, piv::BoxMass(length), {piv::kStartX, piv::kStartZ});
-  clock_.SetMicros(scene_.micros());
+  if (hw_) {
+    BTRL_RETURN_IF_ERROR(hw_->prepare(length));
+    next_tick_ = hw_->clock->NowMicros() + kTickMicros;
+    last_tilt_ = hw_->box_tilt().value_or(0.0);
+  } else {
+    scene_.Reset(length, piv::BoxMass(length), {piv::kStartX, piv::kStartZ});
+    clock_.SetMicros(scene_.micros());
+  }
   safe_.Rearm();
   context_ = {std::numeric_limits<double>::quiet_NaN()};
   context_known_ = false;
@@ -41,6 +61,10 @@ Status PivotingWorld::Reset(const tasks::Context& c) {
 }
 
 robot::Vec2 PivotingWorld::finger() const {
+  if (hw_) {
+    auto s = hw_->robot->State();
+    return s.ok() ? s->position : robot::Vec2{std::numeric_limits<double>::quiet_NaN(), 0};
+  }
   return scene_.Measure().position;
 }
 
@@ -54,7 +78,7 @@ void PivotingWorld::MotionFinished(robot::Vec2 from, robot::Vec2 goal) {
   AddReward(piv::MotionReward(finger().x, robot::Norm(goal - from)));
 }
 
-bool PivotingWorld::box_dropped() const { return piv::BoxDropped(max_tilt_, scene_.box_tilt()); }
+bool PivotingWorld::box_dropped() const { return piv::BoxDropped(max_tilt_, box_tilt()); }
 
 void PivotingWorld::MarkFailure(tasks::Outcome why, std::string reason) {
   if (failure_ != tasks::Outcome::kRunning) return;  // the first cause wins
@@ -80,6 +104,27 @@ double PivotingWorld::TakeReward() {
 }
 
 void PivotingWorld::AfterTick() {
+  if (hw_) {
+    hw_->sleep_until(next_tick_);
+    // Behind by more than a tick (a slow policy answer): start counting again from now.
+    const int64_t now = hw_->clock->NowMicros();
+    next_tick_ = std::max(next_tick_ + kTickMicros, now);
+    steps_ += kStepsPerTick;
+    if (std::optional<double> t = hw_->box_tilt()) last_tilt_ = *t;
+    max_tilt_ = std::fmax(max_tilt_, last_tilt_);
+    if (!safe_.tripped()) {
+      auto s = safe_.State();
+      if (!s.ok()) MarkFailure(tasks::Outcome::kSafetyStop, safe_.tripped() ? safe_.reason() : s.status().message());
+    }
+    if (record_trace_) {
+      auto s = hw_->robot->State();
+      if (s.ok()) {
+        trace_.rows.push_back({now / 1e6, s->position.x, s->position.z, std::nan(""), std::nan(""), s->force.x,
+                               s->force.z, last_tilt_ * 180.0 / M_PI});
+      }
+    }
+    return;
+  }
   for (int k = 0; k < kStepsPerTick; ++k) {
     scene_.Step();
     ++steps_;
@@ -116,7 +161,12 @@ void PivotingWorld::Finish(bt::NodeStatus root) {
     reason_ = "the tree failed";
     return;
   }
-  const double x = finger().x, tilt = scene_.box_tilt();
+  if (hw_ && !hw_->box_tilt().has_value()) {
+    outcome_ = tasks::Outcome::kFailure;
+    reason_ = "the robot does not report the box's tilt: success cannot be judged";
+    return;
+  }
+  const double x = finger().x, tilt = box_tilt();
   if (piv::Succeeded(x, tilt, box_dropped())) {
     outcome_ = tasks::Outcome::kSuccess;
     AddReward(piv::kCompletionReward);

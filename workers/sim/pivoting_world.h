@@ -10,8 +10,17 @@
 // Reset(c) takes c = [L], a dataset box (tasks::pivoting::BoxIndex); context() is [x_1], known
 // once ContactDetected() was called (NaN before).
 // A world is reused across episodes; each Reset rebuilds the Bullet scene. Thread safety: none.
+//
+// On hardware (PivotingHardware, the `pivoting-hw` task of a hardware worker) the same nodes act
+// on a robot behind the robot bridge instead of the scene: Reset(c) hands the box to `prepare`
+// (the operator places it), a tick is 10 ms of wall time (AfterTick waits for it), the safety
+// limits are checked once per tick on the newest state (the robot streams at 1 kHz; its own
+// limits act in between), and the box's tilt comes from `box_tilt` (a simulated robot reports
+// it; without it the box never counts as dropped and success cannot be judged).
 #pragma once
 
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,12 +39,27 @@ struct PivotingOptions {
   int settle_ticks = 20; // ticks a motion waits at its target before it succeeds
 };
 
+// A robot in place of the Bullet scene; every member is required and must outlive the world.
+struct PivotingHardware {
+  robot::Robot* robot = nullptr;   // the robot (a BridgeRobot)
+  const Clock* clock = nullptr;    // the clock its states are stamped on (wall time)
+  // Sets up an episode with the box of length L [m] (the operator places it); an error ends the
+  // episode before it starts.
+  std::function<Status(double length)> prepare;
+  // The box's rotation about y [rad] if the robot can see it.
+  std::function<std::optional<double>()> box_tilt;
+  // Blocks until `deadline_micros` on `clock` (one tick of wall time).
+  std::function<void(int64_t deadline_micros)> sleep_until;
+};
+
 class PivotingWorld final : public rollout::EpisodeWorld {
  public:
   static constexpr int64_t kTickMicros = 10000;
   static constexpr int kStepsPerTick = 10;
 
   explicit PivotingWorld(PivotingOptions options = {});
+  // On hardware (see above).
+  PivotingWorld(PivotingOptions options, PivotingHardware hardware);
 
   // c = [L] of a dataset box; anything else is an error naming it and changes nothing.
   Status Reset(const tasks::Context& c) override;
@@ -50,7 +74,7 @@ class PivotingWorld final : public rollout::EpisodeWorld {
   void MotionFinished(robot::Vec2 from, robot::Vec2 goal);
   // Ground truth from the simulator (a robot needs its own detector).
   bool box_dropped() const;
-  double box_tilt() const { return scene_.box_tilt(); }
+  double box_tilt() const;
   double max_box_tilt() const { return max_tilt_; }
   // Set by the node that failed, so Finish() names the cause.
   void MarkFailure(tasks::Outcome why, std::string reason);
@@ -70,7 +94,7 @@ class PivotingWorld final : public rollout::EpisodeWorld {
   void Finish(bt::NodeStatus root) override;
   tasks::Outcome outcome() const override { return outcome_; }
   std::string outcome_reason() const override { return reason_; }
-  const Clock& clock() const override { return clock_; }
+  const Clock& clock() const override { return hw_ ? *hw_->clock : clock_; }
   int steps() const override { return steps_; }  // control steps (1 ms)
 
   // The finger's last measured position (unchecked by the safety limits).
@@ -82,6 +106,9 @@ class PivotingWorld final : public rollout::EpisodeWorld {
   PivotingOptions options_;
   PivotingScene scene_;
   ManualClock clock_;
+  std::optional<PivotingHardware> hw_;
+  int64_t next_tick_ = 0;  // hardware: the next tick's deadline on hw_->clock
+  double last_tilt_ = 0;   // hardware: the newest tilt reported
   robot::SafeRobot safe_;
   tasks::Context context_{0.0};
   bool context_known_ = false;

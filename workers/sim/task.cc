@@ -1,5 +1,7 @@
 #include "workers/sim/task.h"
 
+#include <functional>
+
 #include "core/bt/factory.h"
 #include "core/tasks/obstacle2d_rules.h"
 #include "core/tasks/pivoting_rules.h"
@@ -40,11 +42,13 @@ class Obstacle2dTask final : public rollout::Task {
 class PivotingTask final : public rollout::Task {
  public:
   PivotingTask(std::string name, std::shared_ptr<const bt::Tree> tree, std::string source,
-               rollout::FixedContexts contexts)
+               rollout::FixedContexts contexts,
+               std::function<std::unique_ptr<rollout::EpisodeWorld>()> new_world)
       : name_(std::move(name)),
         tree_(std::move(tree)),
         source_(std::move(source)),
-        contexts_(std::move(contexts)) {}
+        contexts_(std::move(contexts)),
+        new_world_(std::move(new_world)) {}
 
   const std::string& name() const override { return name_; }
   const tasks::ContextSpace& context_space() const override { return tasks::pivoting::SetupSpace(); }
@@ -56,6 +60,7 @@ class PivotingTask final : public rollout::Task {
   const bt::Tree& tree() const override { return *tree_; }
   const std::string& tree_source() const override { return source_; }
   std::unique_ptr<rollout::EpisodeWorld> NewWorld() const override {
+    if (new_world_) return new_world_();
     return std::make_unique<PivotingWorld>();
   }
 
@@ -64,6 +69,7 @@ class PivotingTask final : public rollout::Task {
   std::shared_ptr<const bt::Tree> tree_;
   std::string source_;
   rollout::FixedContexts contexts_;
+  std::function<std::unique_ptr<rollout::EpisodeWorld>()> new_world_;
 };
 
 // The tree of `options` (options.tree_id of a multi-tree document): its text, its file, or the
@@ -102,7 +108,8 @@ StatusOr<std::unique_ptr<rollout::Task>> MakeObstacle2d(const rollout::TaskOptio
   return std::unique_ptr<rollout::Task>(new Obstacle2dTask(options.name, tree, source));
 }
 
-StatusOr<std::unique_ptr<rollout::Task>> MakePivoting(const rollout::TaskOptions& options) {
+StatusOr<std::unique_ptr<rollout::Task>> MakePivotingWith(
+    const rollout::TaskOptions& options, std::function<std::unique_ptr<rollout::EpisodeWorld>()> new_world) {
   if (options.num_actions != 3) {
     return InvalidArgumentError(options.name + " has K = 3 parameterized motions, got " +
                                 std::to_string(options.num_actions));
@@ -116,10 +123,31 @@ StatusOr<std::unique_ptr<rollout::Task>> MakePivoting(const rollout::TaskOptions
   std::string source;
   BTRL_ASSIGN_OR_RETURN(auto tree, LoadTree(options, factory, "pivoting", &source));
   return std::unique_ptr<rollout::Task>(
-      new PivotingTask(options.name, tree, source, std::move(contexts)));
+      new PivotingTask(options.name, tree, source, std::move(contexts), std::move(new_world)));
+}
+
+StatusOr<std::unique_ptr<rollout::Task>> MakePivoting(const rollout::TaskOptions& options) {
+  return MakePivotingWith(options, nullptr);
 }
 
 }  // namespace
+
+const std::vector<std::string>& HardwareTaskNames() {
+  static const std::vector<std::string> names = {"pivoting-hw"};
+  return names;
+}
+
+bool IsHardwareTask(const std::string& name) {
+  for (const std::string& n : HardwareTaskNames()) {
+    if (n == name) return true;
+  }
+  return false;
+}
+
+StatusOr<std::unique_ptr<rollout::Task>> MakePivotingTask(
+    const rollout::TaskOptions& options, std::function<std::unique_ptr<rollout::EpisodeWorld>()> new_world) {
+  return MakePivotingWith(options, std::move(new_world));
+}
 
 StatusOr<std::string> BuiltinTree(const std::string& name) {
   for (const BuiltinTreeText& t : BuiltinTrees()) {
@@ -132,6 +160,7 @@ void RegisterSimTasks(rollout::TaskRegistry& registry) {
   registry.Register("obstacle2d", MakeObstacle2d);
   registry.Register("obstacle2d-forbidden", MakeObstacle2d);
   registry.Register("pivoting-sim", MakePivoting);
+  registry.Register("pivoting-hw", MakePivoting);  // planned here; run by hardware workers only
 }
 
 const rollout::TaskRegistry& SimTasks() {

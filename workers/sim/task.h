@@ -14,13 +14,26 @@
 // use, and then only read.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/common/status.h"
 #include "workers/rollout/task.h"
 
 namespace btrl::sim {
+
+// Tasks that run only on a robot (a hardware worker, workers/app/hardware_session.h): pivoting-hw.
+// They are registered here too, with simulated worlds, so the scheduler and the learner can plan
+// their runs; simulation workers never announce them, so the scheduler never gives them one.
+const std::vector<std::string>& HardwareTaskNames();
+bool IsHardwareTask(const std::string& name);
+
+// The pivoting task (pivoting-sim, pivoting-hw) with worlds from `new_world` (a world over a
+// robot) instead of the Bullet scene.
+StatusOr<std::unique_ptr<rollout::Task>> MakePivotingTask(
+    const rollout::TaskOptions& options, std::function<std::unique_ptr<rollout::EpisodeWorld>()> new_world);
 
 // Adds this library's tasks to `registry`.
 void RegisterSimTasks(rollout::TaskRegistry& registry);

@@ -1,0 +1,97 @@
+// HardwareSession: what turns `btrl worker` into a hardware worker (`--hardware --robot ID`) — the
+// robot behind the robot bridge (workers/robot/dds_bridge.h, docs/robot-bridge.md), the tasks it
+// serves (pivoting-hw), and the operator in the terminal:
+//   - before each episode it waits for a live bridge, says which box to place and waits for the
+//     operator's confirmation: a line on stdin (Enter), or `btrl hw ready --robot ID` from another
+//     terminal (a file <signal_dir>/<ID>.ready, consumed);
+//   - during an episode it prints the progress every second and aborts it when the operator asks
+//     (`btrl hw abort --robot ID`: <signal_dir>/<ID>.abort, or the worker's SIGINT/SIGTERM) or the
+//     bridge goes silent: the robot is told to stop, the episode's stop flag is raised (the tree
+//     halts), and EndEpisode() returns the reason, so the worker reports the episode aborted and
+//     records nothing of it;
+//   - after a silent bridge the next episode waits for the bridge to come back.
+//
+// Thread safety: Prepare/BeginEpisode/EndEpisode from the episode thread; a monitor thread of its
+// own watches the bridge and the abort signals.
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/common/clock.h"
+#include "core/common/status.h"
+#include "services/common/dds.h"
+#include "workers/robot/dds_bridge.h"
+#include "workers/rollout/task.h"
+
+namespace btrl::worker {
+
+struct HardwareOptions {
+  std::string robot_id;                   // the bridge's robot id (--robot)
+  int64_t max_state_age_micros = 50000;   // older states are refused; silence past it aborts
+  std::string signal_dir;                 // empty: $BTRL_HW_DIR, else /tmp/btrl-hw
+  bool confirm_on_stdin = true;           // a line on stdin confirms a placement
+  double placement_timeout_s = 10;        // the robot must acknowledge a box placement this fast
+};
+
+// The directory `btrl hw ready|abort` and the worker agree on.
+std::string HardwareSignalDir(const std::string& configured);
+
+class HardwareSession {
+ public:
+  // Opens the bridge on its own participant; `stop` (the process's) aborts waits and episodes.
+  static StatusOr<std::unique_ptr<HardwareSession>> Open(const HardwareOptions& options, const dds::DdsOptions& dds,
+                                                         const std::string& worker_id, const std::atomic<bool>* stop);
+  ~HardwareSession();
+
+  // The task names this worker serves (announced in its WorkerStatus).
+  std::vector<std::string> tasks() const;
+  // The run's task with worlds on this session's robot; an error for a task it does not serve.
+  StatusOr<std::unique_ptr<rollout::Task>> MakeTask(const rollout::TaskOptions& options);
+
+  // Marks the start of an assignment: `cancel` is raised on an abort; `what` names it for the
+  // operator ("run 3 training episode 7").
+  void BeginEpisode(std::atomic<bool>* cancel, std::string what);
+  // The abort's reason if the episode was aborted; stops the monitoring and prints the outcome.
+  // An episode that ended by itself because the bridge fell silent (the tree saw it before the
+  // monitor did: `reason` says so, or the bridge is silent now) counts as aborted too.
+  std::optional<std::string> EndEpisode(const std::string& outcome, const std::string& reason);
+
+  // The world's prepare step (PivotingHardware::prepare): bridge alive, operator prompt and
+  // confirmation, box placement acknowledged.
+  Status Prepare(double length);
+
+  robot::BridgeRobot& robot() { return bridge_->robot(); }
+
+ private:
+  HardwareSession(const HardwareOptions& o, const std::atomic<bool>* stop) : options_(o), stop_(stop) {}
+  void Monitor();
+  bool Stopping() const { return quit_.load() || (stop_ != nullptr && stop_->load()); }
+  bool ConsumeSignal(const char* suffix);
+  bool StdinLine();
+  void Abort(const std::string& reason);
+
+  HardwareOptions options_;
+  const std::atomic<bool>* stop_;
+  SteadyClock clock_;
+  std::unique_ptr<robot::DdsBridge> bridge_;
+  std::string signal_dir_;
+  bool stdin_open_ = true;
+  std::atomic<bool> quit_{false};
+  std::thread monitor_;
+
+  std::mutex mu_;
+  std::atomic<bool>* cancel_ = nullptr;  // the running episode's, under mu_
+  std::string what_;
+  std::optional<std::string> abort_reason_;
+  bool in_episode_ = false;
+  bool running_ = false;  // prepared: the robot moves for the episode now
+  int64_t episode_start_ = 0;
+};
+
+}  // namespace btrl::worker
