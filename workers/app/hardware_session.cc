@@ -150,7 +150,7 @@ std::optional<std::string> HardwareSession::EndEpisode(const std::string& outcom
     bridge_->robot().StopBecause("episode aborted");
     Say(what_ + ": ABORTED (" + *reason + "); nothing of it is recorded");
   } else {
-    Say(what_ + ": " + outcome + Fmt(" after %.1f s; bridge round trip (command -> echoed state) p50 %.2f ms, p99 %.2f ms over %.0f commands",
+    Say(what_ + ": " + outcome + (why.empty() ? std::string() : " (" + why + ")") + Fmt(" after %.1f s; bridge round trip (command -> echoed state) p50 %.2f ms, p99 %.2f ms over %.0f commands",
                                      secs, Quantile(lat, 0.5) / 1e3, Quantile(lat, 0.99) / 1e3, static_cast<double>(lat.size())));
   }
   return reason;
@@ -203,7 +203,7 @@ Status HardwareSession::Prepare(double length) {
   const int64_t deadline = clock_.NowMicros() + static_cast<int64_t>(options_.placement_timeout_s * 1e6);
   for (;;) {
     auto st = r.status();
-    if (st.has_value() && st->placement_sequence >= seq && r.alive()) break;
+    if (st.has_value() && st->placement_sequence == seq && r.alive()) break;
     if (Stopping()) return aborted("aborted: the worker is stopping");
     if (clock_.NowMicros() > deadline) {
       return aborted(Fmt("aborted: robot did not acknowledge the box placement within %.1f s", options_.placement_timeout_s));

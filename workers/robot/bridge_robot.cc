@@ -1,18 +1,26 @@
 #include "workers/robot/bridge_robot.h"
 
 #include <cstdio>
+#include <random>
 
 namespace btrl::robot {
 
 BridgeRobot::BridgeRobot(BridgeTransport& transport, const Clock& clock, BridgeOptions options)
-    : transport_(transport), clock_(clock), options_(std::move(options)) {}
+    : transport_(transport), clock_(clock), options_(std::move(options)) {
+  // Placements count from a random start, so a robot's echo of another (earlier) worker's
+  // placement never passes for this one's.
+  std::random_device rd;
+  placement_sequence_ = ((static_cast<uint64_t>(rd()) << 32) | rd()) >> 8;
+}
 
 void BridgeRobot::OnState(const BridgeState& s) {
   const int64_t now = clock_.NowMicros();
   std::lock_guard<std::mutex> lock(mu_);
   ++received_;
-  // Best-effort delivery may reorder; only a driver restart (sequence 1) goes backwards.
-  if (last_.has_value() && s.sequence <= last_->sequence && s.sequence != 1) {
+  // Best-effort delivery may reorder; only a driver restart goes backwards: its sequence 1, or
+  // (that sample lost) any sample after the old stream has gone silent.
+  const bool restart = s.sequence == 1 || now - last_arrival_ > options_.max_state_age_micros;
+  if (last_.has_value() && s.sequence <= last_->sequence && !restart) {
     ++dropped_;
     return;
   }

@@ -76,7 +76,8 @@ class BridgeRobot final : public Robot {
   BridgeRobot(BridgeTransport& transport, const Clock& clock, BridgeOptions options = {});
 
   // Receive side. A state with a sequence not above the newest one is dropped (reordered or
-  // repeated) unless it is 1 (a driver restart).
+  // repeated) unless it is a driver restart: sequence 1, or any sequence once the newest state is
+  // older than max_state_age_micros (the restarted driver's first samples may be lost).
   void OnState(const BridgeState& s);
   void OnStatus(const BridgeStatus& s);
 
@@ -98,7 +99,8 @@ class BridgeRobot final : public Robot {
   uint64_t states_dropped() const;  // out of order or repeated
 
   // Asks the robot to set up a box (a simulated robot rebuilds its scene); returns the placement's
-  // sequence, echoed by status()->placement_sequence once done.
+  // sequence, echoed by status()->placement_sequence once done. Sequences start at a random value
+  // per BridgeRobot and increase by 1, so they are unique across workers.
   StatusOr<uint64_t> PlaceBox(double box_length, double box_mass, Vec2 finger);
 
   // Sends the last command again (with a new sequence) if one is in force — none since the last

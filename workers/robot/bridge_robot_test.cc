@@ -142,6 +142,22 @@ TEST_F(BridgeRobotTest, OutOfOrderStatesAreDroppedAndADriverRestartIsAccepted) {
   EXPECT_EQ(bridge_.states_dropped(), 1u);
 }
 
+TEST_F(BridgeRobotTest, ARestartedDriverWhoseFirstSamplesWereLostIsAcceptedAfterSilence) {
+  for (int i = 0; i < 100; ++i) Arrive({0.1, 0.02});
+  clock_.AdvanceMicros(500000);  // the driver died
+  BridgeState s;
+  s.sequence = 7;  // the restarted driver's samples 1..6 were lost (best effort)
+  s.state.position = {0.05, 0.025};
+  bridge_.OnState(s);
+  auto st = bridge_.State();
+  ASSERT_TRUE(st.ok()) << st.status();
+  EXPECT_DOUBLE_EQ(st->position.x, 0.05);
+  s.sequence = 8;
+  s.state.position = {0.06, 0.025};
+  bridge_.OnState(s);
+  EXPECT_DOUBLE_EQ(bridge_.State()->position.x, 0.06);
+}
+
 TEST_F(BridgeRobotTest, RoundTripLatencyIsMeasuredOncePerEchoedCommand) {
   Arrive({0.1, 0.02});
   ASSERT_TRUE(bridge_.Command({.goal = {0.2, 0.02}}).ok());
@@ -163,8 +179,11 @@ TEST_F(BridgeRobotTest, StatusExpires) {
 }
 
 TEST_F(BridgeRobotTest, PlaceBoxSendsIncreasingSequences) {
-  EXPECT_EQ(*bridge_.PlaceBox(0.155, 0.05, {0.05, 0.025}), 1u);
-  EXPECT_EQ(*bridge_.PlaceBox(0.122, 0.015, {0.05, 0.025}), 2u);
+  const uint64_t first = *bridge_.PlaceBox(0.155, 0.05, {0.05, 0.025});
+  EXPECT_EQ(*bridge_.PlaceBox(0.122, 0.015, {0.05, 0.025}), first + 1);
+  FakeTransport other_transport;
+  BridgeRobot other(other_transport, clock_);  // another worker: not the same numbers
+  EXPECT_NE(*other.PlaceBox(0.155, 0.05, {0.05, 0.025}), first);
   ASSERT_EQ(transport_.placements.size(), 2u);
   EXPECT_DOUBLE_EQ(transport_.placements[1].second, 0.122);
 }
