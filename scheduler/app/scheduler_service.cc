@@ -260,8 +260,10 @@ Status SchedulerService::Impl::ResumeProgress(RunState& r) {
     for (const auto& p : c.curve()) curve.push_back({p.episode(), p.mean_return(), p.collisions(), p.successes()});
   }
   BTRL_RETURN_IF_ERROR(store_->DiscardAfter(r.id, static_cast<int>(committed)));
-  RunShape shape{r.options.episodes, r.options.eval_every, r.options.num_contexts, r.options.num_validation,
-                 options_.train_window};
+  // The plan's sizes, not the options': a task with a dataset (pivoting) validates on its own list
+  // (16 boxes) whatever num_validation says, and an item past the plan's list has no context.
+  RunShape shape{r.options.episodes, r.options.eval_every, static_cast<int>(r.setup.plan.training.size()),
+                 static_cast<int>(r.setup.plan.validation.size()), options_.train_window};
   r.progress = std::make_unique<RunProgress>(shape, committed, std::move(curve));
   r.chunks.clear();
   return Status::Ok();

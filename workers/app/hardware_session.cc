@@ -95,7 +95,11 @@ StatusOr<std::unique_ptr<rollout::Task>> HardwareSession::MakeTask(const rollout
       const int64_t wait = deadline - clock_.NowMicros();
       if (wait > 0) std::this_thread::sleep_for(std::chrono::microseconds(wait));
     };
-    return std::unique_ptr<rollout::EpisodeWorld>(new sim::PivotingWorld({}, std::move(hw)));
+    sim::PivotingOptions po;
+    // The bridge judges silence; SafeRobot's stale-state limit must not trip before it (a trip is
+    // a safety stop, recorded; silence is an abort, not recorded).
+    po.limits.max_state_age_micros = options_.max_state_age_micros + 1;
+    return std::unique_ptr<rollout::EpisodeWorld>(new sim::PivotingWorld(po, std::move(hw)));
   });
 }
 
@@ -136,7 +140,8 @@ std::optional<std::string> HardwareSession::EndEpisode(const std::string& outcom
       auto s = bridge_->robot().State();
       if (!s.ok()) {
         abort_reason_ = s.status().message();
-      } else if (why.find("robot bridge is silent") != std::string::npos) {
+      } else if (why.find("robot bridge is silent") != std::string::npos ||
+                 why.find("robot state is stale") != std::string::npos) {
         abort_reason_ = why;
       }
     }

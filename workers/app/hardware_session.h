@@ -33,7 +33,10 @@ namespace btrl::worker {
 
 struct HardwareOptions {
   std::string robot_id;                   // the bridge's robot id (--robot)
-  int64_t max_state_age_micros = 50000;   // older states are refused; silence past it aborts
+  // Older states are refused and silence past it aborts the episode. 100 ms: at 50 ms gaps of
+  // 51-55 ms between arrivals aborted 3 of ~20 episodes on a loaded 2-core host (robot-sim and the
+  // whole service on it); a 1 kHz driver misses 100 samples before this trips.
+  int64_t max_state_age_micros = 100000;
   std::string signal_dir;                 // empty: $BTRL_HW_DIR, else /tmp/btrl-hw
   bool confirm_on_stdin = true;           // a line on stdin confirms a placement
   double placement_timeout_s = 10;        // the robot must acknowledge a box placement this fast

@@ -238,6 +238,9 @@ Status RobotSim::Impl::Run(const std::atomic<bool>* stop) {
           : void(std::fprintf(stderr, "robot-sim: ignoring a placement of a %.4f m box (not a dataset box)\n",
                               in.box->box_length()));
       placement_seq_ = in.box->sequence_number();
+      std::printf("robot-sim %s: box placed: %.1f cm (from %s)\n", options_.robot_id.c_str(), in.box->box_length() * 100,
+                  in.box->worker_id().to_string().c_str());
+      std::fflush(stdout);
       std::lock_guard<std::mutex> lock(report_mu_);
       ++report_.placements;
     }
@@ -252,6 +255,10 @@ Status RobotSim::Impl::Run(const std::atomic<bool>* stop) {
       stop_reason_ = in.stop->reason().to_string();
       applied_seq_ = in.stop->sequence_number();
       commander_ = in.stop->worker_id().to_string();
+      const robot::RobotState m = scene_.Measure();
+      std::printf("robot-sim %s: stop from %s (%s): holding at (%.4f, %.4f) m\n", options_.robot_id.c_str(),
+                  commander_.c_str(), stop_reason_.c_str(), m.position.x, m.position.z);
+      std::fflush(stdout);
       std::lock_guard<std::mutex> lock(report_mu_);
       ++report_.stops;
     };
@@ -285,6 +292,9 @@ Status RobotSim::Impl::Run(const std::atomic<bool>* stop) {
       scene_.Stop();
       stopped_ = true;
       stop_reason_ = "command timeout";
+      std::printf("robot-sim %s: no command for %.0f ms while moving: holding\n", options_.robot_id.c_str(),
+                  options_.command_timeout_s * 1e3);
+      std::fflush(stdout);
       std::lock_guard<std::mutex> lock(report_mu_);
       ++report_.timeouts;
     }
