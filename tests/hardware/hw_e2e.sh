@@ -108,9 +108,13 @@ else
   fail "no abort on a frozen bridge: $(tail -5 "$T/hw.log")"
 fi
 sleep 1
+stops=$(count "$T/sim1.log" 'stop from hw-e2e')
 kill -CONT "$SIM"
-if wait_for "$T/sim1.log" 'stop from hw-e2e \(the robot bridge is silent' 5; then
-  pass "the robot applied the worker's stop when the link came back (the motion holds)"
+# The worker sent its stops (the silence, the abort) while the robot slept; they are delivered
+# reliably when it wakes, the newest applied.
+for ((i = 0; i < 50; ++i)); do [ "$(count "$T/sim1.log" 'stop from hw-e2e')" -gt "$stops" ] && break; sleep 0.1; done
+if [ "$(count "$T/sim1.log" 'stop from hw-e2e')" -gt "$stops" ]; then
+  pass "the robot applied the worker's stop when the link came back (the motion holds): $(grep 'stop from hw-e2e' "$T/sim1.log" | tail -1)"
 else
   fail "the robot got no stop: $(tail -5 "$T/sim1.log")"
 fi
@@ -141,10 +145,10 @@ else fail "the worker did not see the new bridge: $(tail -5 "$T/hw.log")"; fi
 st=""
 for ((i = 0; i < 600; ++i)); do
   st=$("$BTRL" sql --db "$T/hw.db" --format csv "SELECT status FROM runs WHERE id = 1" 2>/dev/null | tail -1)
-  [ "$st" = done ] || [ "$st" = failed ] && break
+  [ "$st" = finished ] || [ "$st" = failed ] && break
   sleep 1
 done
-if [ "$st" = done ]; then pass "the pivoting-hw run finished"
+if [ "$st" = finished ]; then pass "the pivoting-hw run finished"
 else fail "run status '$st': $(tail -5 "$T/hw.log") $(grep -i error "$T/hw.db.logs/scheduler.log" | tail -3)"; fi
 eps=$("$BTRL" sql --db "$T/hw.db" --format csv "SELECT count(*), count(DISTINCT episode), min(episode), max(episode), sum(worker = 'hw-e2e') FROM episodes WHERE run_id = 1" | tail -1)
 if [ "$eps" = "4,4,0,3,4" ]; then pass "4 training episodes recorded once each, all by the hardware worker (the aborted ones not at all)"

@@ -233,7 +233,7 @@ void HardwareSession::Monitor() {
     std::lock_guard<std::mutex> lock(mu_);
     if (!in_episode_ || !running_ || abort_reason_.has_value()) continue;
     robot::BridgeRobot& r = bridge_->robot();
-    if (stop_ != nullptr && stop_->load()) {
+    if (StopRequested()) {
       Abort("aborted: the worker was asked to stop (signal)");
       continue;
     }

@@ -70,17 +70,24 @@ class HardwareSession {
   Status Prepare(double length);
 
   robot::BridgeRobot& robot() { return bridge_->robot(); }
+  // The process's stop flag (SIGINT/SIGTERM), once known: raised, it aborts the running episode
+  // and any wait. May be called while the monitor runs.
+  void set_stop(const std::atomic<bool>* stop) { stop_.store(stop); }
 
  private:
   HardwareSession(const HardwareOptions& o, const std::atomic<bool>* stop) : options_(o), stop_(stop) {}
+  bool StopRequested() const {
+    const std::atomic<bool>* s = stop_.load();
+    return s != nullptr && s->load();
+  }
   void Monitor();
-  bool Stopping() const { return quit_.load() || (stop_ != nullptr && stop_->load()); }
+  bool Stopping() const { return quit_.load() || StopRequested(); }
   bool ConsumeSignal(const char* suffix);
   bool StdinLine();
   void Abort(const std::string& reason);
 
   HardwareOptions options_;
-  const std::atomic<bool>* stop_;
+  std::atomic<const std::atomic<bool>*> stop_;
   SteadyClock clock_;
   std::unique_ptr<robot::DdsBridge> bridge_;
   std::string signal_dir_;

@@ -377,6 +377,7 @@ void WorkerService::Impl::PublishStatus() {
 
 Status WorkerService::Impl::Run(const std::atomic<bool>* stop) {
   external_stop_ = stop;
+  if (hw_ != nullptr && stop != nullptr) hw_->set_stop(stop);  // Ctrl-C aborts the episode on the robot
   auto stopped = [&] { return stop_.load() || (stop != nullptr && stop->load()); };
   std::thread status([&] {
     while (!stopped()) {
