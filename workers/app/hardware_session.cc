@@ -151,8 +151,11 @@ std::optional<std::string> HardwareSession::EndEpisode(const std::string& outcom
   }
   std::vector<int64_t> lat = bridge_->robot().TakeLatencies();
   const double secs = (clock_.NowMicros() - episode_start_) / 1e6;
+  // The motion ends with the episode: without a stop the last goal stays in force and the keep-alive
+  // would send it again after the next box placement (the finger flew back to it at 2.4 m/s and
+  // tripped the speed limit).
+  bridge_->robot().StopBecause(reason.has_value() ? "episode aborted" : "episode over");
   if (reason.has_value()) {
-    bridge_->robot().StopBecause("episode aborted");
     Say(what_ + ": ABORTED (" + *reason + "); nothing of it is recorded");
   } else {
     Say(what_ + ": " + outcome + (why.empty() ? std::string() : " (" + why + ")") + Fmt(" after %.1f s; bridge round trip (command -> echoed state) p50 %.2f ms, p99 %.2f ms over %.0f commands",
@@ -203,7 +206,9 @@ Status HardwareSession::Prepare(double length) {
     if (ConsumeSignal(".ready") || StdinLine()) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
-  // 3. The robot sets up (a simulated robot rebuilds its scene) and acknowledges.
+  // 3. The robot sets up (a simulated robot rebuilds its scene) and acknowledges; nothing of an
+  // earlier motion stays in force.
+  r.StopBecause("placing a box");
   BTRL_ASSIGN_OR_RETURN(const uint64_t seq, r.PlaceBox(length, piv::BoxMass(length), {piv::kStartX, piv::kStartZ}));
   const int64_t deadline = clock_.NowMicros() + static_cast<int64_t>(options_.placement_timeout_s * 1e6);
   for (;;) {
