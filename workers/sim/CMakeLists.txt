@@ -33,3 +33,5 @@ target_link_libraries(pivoting_bench PRIVATE btrl_sim)
 # btrl_robot_sim: `btrl robot-sim`, the pivoting scene in real time behind the robot bridge.
 add_library(btrl_robot_sim robot_sim.cc)
 target_link_libraries(btrl_robot_sim PUBLIC btrl_sim btrl_robot_dds btrl_dds)
+# The bridge over DDS against RobotSim in-process (domain 213, shared memory; ~2 s).
+btrl_test(NAME robot_sim_test SOURCES robot_sim_test.cc LIBS btrl_robot_sim TIMEOUT 60)
