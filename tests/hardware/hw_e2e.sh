@@ -11,7 +11,8 @@
 #      when it wakes up (the motion holds);
 #   4. the bridge dies mid-episode (robot-sim SIGKILLed): the episode is aborted; a new robot-sim
 #      starts 3 s later and the worker goes on;
-#   5. the run finishes: 4 training episodes once each (nothing of the aborted ones recorded),
+#   5. the operator aborts an evaluation episode with `btrl hw abort`;
+#   6. the run finishes: 4 training episodes once each (nothing of the aborted ones recorded),
 #      16 validation boxes, every episode by the hardware worker.
 # Domains 200..215, shared memory + loopback only. Usage: hw_e2e.sh path/to/btrl
 set -uo pipefail
@@ -141,7 +142,20 @@ PIDS+=($SIM)
 if wait_for "$T/hw.log" "robot '$ROBOT' is back" 20; then pass "a new bridge is picked up"
 else fail "the worker did not see the new bridge: $(tail -5 "$T/hw.log")"; fi
 
-# 5. The run finishes.
+# 5. The operator aborts an evaluation episode past its approach (`btrl hw abort`).
+if wait_for "$T/hw.log" 'evaluation on context [0-9]+: running on the' 300; then
+  sleep 4
+  "$BTRL" hw abort --robot "$ROBOT"
+  if wait_for "$T/hw.log" 'ABORTED \(aborted by the operator \(btrl hw abort\)\); nothing of it is recorded' 5; then
+    pass "btrl hw abort stops an episode; nothing of it is recorded"
+  else
+    fail "btrl hw abort had no effect: $(tail -3 "$T/hw.log")"
+  fi
+else
+  fail "no evaluation episode started: $(tail -3 "$T/hw.log")"
+fi
+
+# 6. The run finishes.
 st=""
 for ((i = 0; i < 600; ++i)); do
   st=$("$BTRL" sql --db "$T/hw.db" --format csv "SELECT status FROM runs WHERE id = 1" 2>/dev/null | tail -1)
