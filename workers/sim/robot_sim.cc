@@ -219,6 +219,12 @@ Status RobotSim::Impl::Run(const std::atomic<bool>* stop) {
     SleepUntilMicros(deadline);
     const int64_t t0 = MonoMicros();
     const int64_t late = t0 - deadline;
+    // Percentiles over the last ~30 min at most (bounded memory for a robot-sim left running).
+    if (lateness_.size() >= 2000000) {
+      lateness_.erase(lateness_.begin(), lateness_.begin() + 1000000);
+      cost_.erase(cost_.begin(), cost_.begin() + std::min<size_t>(cost_.size(), 1000000));
+    }
+    if (latency_.size() >= 2000000) latency_.erase(latency_.begin(), latency_.begin() + 1000000);
     lateness_.push_back(late);
     if (options_.duration_s > 0 && t0 - start >= options_.duration_s * 1e6) break;
 

@@ -5,7 +5,8 @@
 // steps the scene and publishes the state; every 100 ms the status. With no command or stop for
 // command_timeout_s while moving it stops by itself, as a robot driver must.
 //
-// Measures: the real-time factor (simulated / wall time) and the jitter of the control period
+// Measures (percentiles over at most the last ~2 M samples): the real-time factor (simulated /
+// wall time) and the jitter of the control period
 // (how late each step started against its 1 ms deadline), and the command latency (the command's
 // stamp -> applied; one host only: both stamps are CLOCK_MONOTONIC).
 //
