@@ -76,7 +76,7 @@ std::optional<ActionReply> RunServer::Handle(const ActionRequest& r) {
   return HandleEval(r);
 }
 
-Status RunServer::InsertChecked(const EpisodeCache& ep, const rollout::Transition& t) {
+Status RunServer::InsertChecked(EpisodeCache& ep, const rollout::Transition& t) {
   if (t.index < 0 || t.index >= static_cast<int>(ep.actions.size())) {
     return InvalidArgumentError("transition index " + std::to_string(t.index) + " was never served (" +
                                 std::to_string(ep.actions.size()) + " actions so far)");
@@ -88,9 +88,13 @@ Status RunServer::InsertChecked(const EpisodeCache& ep, const rollout::Transitio
   Status s = learner_->Insert(ep.episode, t);
   if (s.code() == StatusCode::kAlreadyExists) {
     ++counters_.duplicates;
+    ++ep.inserted;
     return Status::Ok();
   }
-  if (s.ok()) ++counters_.inserted;
+  if (s.ok()) {
+    ++counters_.inserted;
+    ++ep.inserted;
+  }
   return s;
 }
 
@@ -106,6 +110,11 @@ std::optional<ActionReply> RunServer::HandleTrain(const ActionRequest& r) {
   }
   if (!cached) {  // r.episode == episodes_done_: a new episode starts
     previous_ = std::move(current_);
+    current_ = EpisodeCache{.episode = r.episode, .rng = setup_.plan.ExploreStream(r.episode)};
+  }
+  if (cached && r.episode == current_.episode && !current_.ended && r.step == 0 && !r.end &&
+      !r.transition.has_value() && current_.inserted == 0 && !current_.obs.empty() && r.obs != current_.obs[0]) {
+    // A hardware re-run of an aborted episode (see the header): nothing of the first attempt is in.
     current_ = EpisodeCache{.episode = r.episode, .rng = setup_.plan.ExploreStream(r.episode)};
   }
   EpisodeCache& ep = r.episode == current_.episode ? current_ : previous_;

@@ -19,6 +19,12 @@
 // the scheduler, and e is then re-run. Evaluation requests use a frozen policy per evaluation version
 // (training episodes done when it was frozen), kept for the last kKeptSnapshots versions.
 //
+// A restarted episode: a hardware worker holds an episode's transitions back until it ends (an
+// aborted episode on a robot must leave nothing in the replay) and re-runs an aborted one from
+// step 0 with observations a robot never reproduces. A step-0 request for the open episode whose
+// observation differs from the cached one, while none of its transitions has been accepted, starts
+// the episode afresh (same exploration stream); anything else that differs is still refused.
+//
 // Thread safety: none; one slot thread drives a RunServer.
 #pragma once
 
@@ -117,6 +123,7 @@ class RunServer {
     int64_t episode = -1;
     Rng rng;
     std::vector<std::vector<float>> obs, actions;  // per served step
+    int inserted = 0;                               // transitions of it accepted (new or duplicate)
     bool ended = false;
     int64_t end_env_steps = 0, end_gradient_steps = 0;
   };
@@ -127,7 +134,7 @@ class RunServer {
   ActionReply Reject(uint64_t* counter, std::string message);
   std::optional<ActionReply> HandleTrain(const ActionRequest& r);
   std::optional<ActionReply> HandleEval(const ActionRequest& r);
-  Status InsertChecked(const EpisodeCache& ep, const rollout::Transition& t);
+  Status InsertChecked(EpisodeCache& ep, const rollout::Transition& t);
   void AfterEpisode();
 
   train::TrainOptions options_;

@@ -208,6 +208,54 @@ TEST(RunServerTest, AReRunEpisodeGetsTheSameActionsAndStoresItsTransitionsOnce) 
   EXPECT_EQ((*server)->env_steps(), r->transitions);
 }
 
+TEST(RunServerTest, AnAbortedHardwareEpisodeWithNothingInsertedRestartsOnAnotherObservation) {
+  rl::ConfigureLearnerMath();
+  train::TrainOptions o = train::testing::TinyOptions("bt-sac", 5, 0);
+  auto server = RunServer::Create(o, 100);
+  ASSERT_TRUE(server.ok());
+  LoopbackWorker w(server->get(), o);
+  const auto& c = w.setup().plan.training[w.setup().plan.ContextIndexForEpisode(0)];
+  std::vector<float> obs0;
+  {
+    struct Capture : rollout::Policy {
+      Status Act(std::span<const float> obs, std::span<float>) override {
+        seen.assign(obs.begin(), obs.end());
+        return CancelledError("aborted");
+      }
+      std::vector<float> seen;
+    } capture;
+    auto setup = train::BuildRunSetup(o);
+    auto actor = setup->method->NewActor(*setup->task, {});
+    (void)(*actor)->Run(c, capture, nullptr);
+    obs0 = capture.seen;
+  }
+  // The aborted attempt: two actions served for a slightly different observation, its
+  // transitions held back by the worker (none delivered).
+  ActionRequest first;
+  first.episode = 0;
+  first.step = 0;
+  first.obs = obs0;
+  first.obs[0] += 0.001f;  // a robot measures x_1 a little differently each time
+  auto a0 = (*server)->Handle(first);
+  ASSERT_TRUE(a0.has_value() && a0->code == ReplyCode::kOk);
+  first.step = 1;
+  auto a1 = (*server)->Handle(first);
+  ASSERT_TRUE(a1.has_value() && a1->code == ReplyCode::kOk);
+  // The re-run with the true observations: accepted from step 0, and the run is as if the aborted
+  // attempt never happened.
+  auto r = w.Run(EpisodeMode::kTrain, 0, c);
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_EQ((*server)->episodes_done(), 1);
+  EXPECT_EQ((*server)->env_steps(), r->transitions);
+  auto fresh = RunServer::Create(o, 100);
+  ASSERT_TRUE(fresh.ok());
+  LoopbackWorker w2(fresh->get(), o);
+  auto clean = w2.Run(EpisodeMode::kTrain, 0, c);
+  ASSERT_TRUE(clean.ok());
+  EXPECT_EQ(r->episode_return, clean->episode_return) << "the restart used the same exploration stream";
+  EXPECT_EQ((*server)->env_steps(), (*fresh)->env_steps());
+}
+
 TEST(RunServerTest, AnEpisodeLostAfterItsSuccessorStartedIsReplayedFromItsCache) {
   // The scheduler leases episode e + 1 before e's summary is back; if e's worker dies between
   // its end and its summary, e is re-run while e + 1 is already being served.

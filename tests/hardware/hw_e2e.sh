@@ -9,8 +9,9 @@
 #   3. the bridge freezes mid-episode (robot-sim SIGSTOPped 1 s, during the approach AN1): the
 #      worker aborts the episode naming the silent bridge and sends a stop, which the robot applies
 #      when it wakes up (the motion holds);
-#   4. the bridge dies mid-episode (robot-sim SIGKILLed): the episode is aborted; a new robot-sim
-#      starts 3 s later and the worker goes on;
+#   4. the bridge dies mid-episode, after the policy was asked for the learned motions (robot-sim
+#      SIGKILLed): the episode is aborted (its transitions were held back: the learner has none of
+#      them and accepts the re-run); a new robot-sim starts 3 s later and the worker goes on;
 #   5. the operator aborts an evaluation episode with `btrl hw abort`;
 #   6. the run finishes: 4 training episodes once each (nothing of the aborted ones recorded),
 #      16 validation boxes, every episode by the hardware worker.
@@ -120,10 +121,17 @@ else
   fail "the robot got no stop: $(tail -5 "$T/sim1.log")"
 fi
 
-# 4. Kill the bridge during an episode, start another 3 s later.
+# 4. Kill the bridge during an episode past its approach (the policy was asked: the learned
+# motion lifts the finger), start another 3 s later.
 k=$(( $(count "$T/hw.log" ': running on the') + 1 ))
 wait_running "$k" || fail "episode $k never started"
-sleep 1.0
+lifted=0
+for ((i = 0; i < 150; ++i)); do
+  tail -1 "$T/hw.log" | grep -qE 'finger \(0\.[0-9]+, 0\.(0[4-9]|[1-9])' && { lifted=1; break; }
+  sleep 0.1
+done
+[ "$lifted" = 1 ] && pass "episode $k reached a learned motion (finger lifted) before the kill" ||
+  echo "     (episode $k showed no lift within 15 s; killing anyway)"
 kill -KILL "$SIM"
 wait "$SIM" 2>/dev/null
 aborts=$(count "$T/hw.log" 'ABORTED')

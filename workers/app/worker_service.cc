@@ -216,6 +216,16 @@ class WorkerService::Impl::PendingSink final : public rollout::TransitionSink {
   std::optional<rollout::Transition> pending;
 };
 
+// A hardware worker's training episode: every transition, held until the episode ended unaborted.
+class HeldSink final : public rollout::TransitionSink {
+ public:
+  Status Accept(const rollout::Transition& t) override {
+    all.push_back(t);
+    return Status::Ok();
+  }
+  std::vector<rollout::Transition> all;
+};
+
 class WorkerService::Impl::RemotePolicy final : public rollout::Policy {
  public:
   RemotePolicy(Impl* w, msg::ActRequest base, PendingSink* sink) : w_(w), base_(std::move(base)), sink_(sink) {}
@@ -312,8 +322,15 @@ void WorkerService::Impl::RunAssignment(const msg::EpisodeAssignment& a) {
   base.episode(a.episode());
   base.eval_version(a.eval_version());
   const bool train = a.mode() == msg::MODE_TRAIN;
+  // On a robot an aborted episode must leave nothing at the learner, so its transitions are held
+  // back and delivered, in the order and messages central inference would have used, once it
+  // ended (the learner chooses the episode's later actions without them: within one hardware
+  // episode the policy lags by up to its 2 earlier transitions).
+  const bool hold = train && hw_ != nullptr;
   PendingSink sink;
-  RemotePolicy policy(this, base, train ? &sink : nullptr);
+  HeldSink held;
+  RemotePolicy policy(this, base, train && !hold ? &sink : nullptr);
+  rollout::TransitionSink* episode_sink = !train ? nullptr : hold ? static_cast<rollout::TransitionSink*>(&held) : &sink;
   if (hw_ != nullptr) {
     char what[160];
     std::snprintf(what, sizeof(what), "run %lld %s %lld", static_cast<long long>(a.run_id()),
@@ -321,7 +338,7 @@ void WorkerService::Impl::RunAssignment(const msg::EpisodeAssignment& a) {
                   static_cast<long long>(train ? a.episode() : a.context_index()));
     hw_->BeginEpisode(&cancel_current_, what);
   }
-  auto r = (*actors)->actor->Run(c, policy, train ? &sink : nullptr, &cancel_current_);
+  auto r = (*actors)->actor->Run(c, policy, episode_sink, &cancel_current_);
   if (hw_ != nullptr) {
     const std::string outcome = r.ok() ? std::string(tasks::OutcomeName(r->outcome)) : r.status().ToString();
     if (auto abort = hw_->EndEpisode(outcome, r.ok() ? r->reason : r.status().message())) {
@@ -333,10 +350,19 @@ void WorkerService::Impl::RunAssignment(const msg::EpisodeAssignment& a) {
   }
   if (!r.ok()) return fail(r.status());
   if (train) {
+    for (size_t k = 1; k < held.all.size(); ++k) {  // hold: transition k - 1 with step k's request
+      msg::ActRequest q = base;
+      q.step(static_cast<int32_t>(k));
+      q.obs(held.all[k - 1].next_obs);
+      q.transitions().push_back(ToMsg(held.all[k - 1]));
+      auto ack = Call(std::move(q));
+      if (!ack.ok()) return fail(ack.status());
+    }
     msg::ActRequest end = base;
     end.step(policy.step());
     end.end(true);
     if (sink.pending.has_value()) end.transitions().push_back(ToMsg(*sink.pending));
+    if (!held.all.empty()) end.transitions().push_back(ToMsg(held.all.back()));
     auto ack = Call(std::move(end));
     if (!ack.ok()) return fail(ack.status());
     s.env_steps(ack->env_steps());
