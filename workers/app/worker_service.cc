@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
@@ -49,7 +50,11 @@ struct RunActors {
 class WorkerService::Impl {
  public:
   explicit Impl(const WorkerOptions& o) : options_(o) {}
-  ~Impl() { dds_.reset(); }
+  ~Impl() {
+    actors_.clear();  // their worlds use hw_'s robot
+    hw_.reset();
+    dds_.reset();
+  }
 
   Status Init();
   Status Run(const std::atomic<bool>* stop);
@@ -104,6 +109,7 @@ class WorkerService::Impl {
   std::atomic<bool> cancel_current_{false};
   std::optional<msg::ActReply> reply_;
   std::list<RunActors> actors_;  // most recent first
+  std::unique_ptr<HardwareSession> hw_;  // a hardware worker's robot and operator
   uint64_t episodes_done_ = 0;
   double busy_since_ = 0, busy_total_ = 0, busy_window_start_ = 0;
   double busy_fraction_ = 0;
@@ -130,6 +136,9 @@ Status WorkerService::Impl::Connect(double discovery_timeout_s) {
   if (discovery_timeout_s > 0) d.discovery_timeout_s = std::min(d.discovery_timeout_s, discovery_timeout_s);
   d.name = "btrl worker " + options_.worker_id;
   BTRL_ASSIGN_OR_RETURN(dds_, dds::Participant::Create(d));
+  if (options_.hardware.has_value()) {
+    BTRL_ASSIGN_OR_RETURN(hw_, HardwareSession::Open(*options_.hardware, options_.dds, options_.worker_id, &stop_));
+  }
   BTRL_ASSIGN_OR_RETURN(request_w_, dds_->MakeWriter<msg::ActRequestPubSubType>(topics::kActRequest, "stream"));
   BTRL_ASSIGN_OR_RETURN(summary_w_, dds_->MakeWriter<msg::EpisodeSummaryPubSubType>(topics::kEpisodeSummary, "control"));
   BTRL_ASSIGN_OR_RETURN(status_w_, dds_->MakeWriter<msg::WorkerStatusPubSubType>(topics::kWorkerStatus, "status"));
@@ -315,6 +324,16 @@ class WorkerService::Impl::PendingSink final : public rollout::TransitionSink {
   std::optional<rollout::Transition> pending;
 };
 
+// A hardware worker's training episode: every transition, held until the episode ended unaborted.
+class HeldSink final : public rollout::TransitionSink {
+ public:
+  Status Accept(const rollout::Transition& t) override {
+    all.push_back(t);
+    return Status::Ok();
+  }
+  std::vector<rollout::Transition> all;
+};
+
 class WorkerService::Impl::RemotePolicy final : public rollout::Policy {
  public:
   RemotePolicy(Impl* w, msg::ActRequest base, PendingSink* sink) : w_(w), base_(std::move(base)), sink_(sink) {}
@@ -358,7 +377,13 @@ StatusOr<RunActors*> WorkerService::Impl::ActorsFor(const msg::EpisodeAssignment
   BTRL_ASSIGN_OR_RETURN(train::TrainOptions o, train::TrainOptionsFromCell(cell));
   RunActors r;
   r.run_id = a.run_id();
+  if (hw_ == nullptr && sim::IsHardwareTask(o.task.name)) {
+    return FailedPreconditionError("task " + o.task.name + " runs only on a hardware worker");
+  }
   BTRL_ASSIGN_OR_RETURN(r.setup, train::BuildRunSetup(o));
+  if (hw_ != nullptr) {
+    BTRL_ASSIGN_OR_RETURN(r.setup.task, hw_->MakeTask(o.task));
+  }
   BTRL_ASSIGN_OR_RETURN(r.actor, r.setup.method->NewActor(*r.setup.task, {.one_hot_index = o.one_hot_index}));
   actors_.push_front(std::move(r));
   while (actors_.size() > 8) actors_.pop_back();
@@ -380,6 +405,10 @@ void WorkerService::Impl::RunAssignment(const msg::EpisodeAssignment& a) {
   s.eval_version(a.eval_version());
   s.context_index(a.context_index());
   auto fail = [&](const Status& st) {
+    if (hw_ != nullptr && !s.aborted()) {
+      // Whatever failed (a learner error, the context), the robot must not keep moving.
+      hw_->robot().StopBecause("the episode failed: " + st.message());
+    }
     s.failed(true);
     s.error(st.ToString().substr(0, 511));
     s.wall_ms((service::MonotonicSeconds() - t0) * 1000);
@@ -401,15 +430,47 @@ void WorkerService::Impl::RunAssignment(const msg::EpisodeAssignment& a) {
   base.episode(a.episode());
   base.eval_version(a.eval_version());
   const bool train = a.mode() == msg::MODE_TRAIN;
+  // On a robot an aborted episode must leave nothing at the learner, so its transitions are held
+  // back and delivered, in the order and messages central inference would have used, once it
+  // ended (the learner chooses the episode's later actions without them: within one hardware
+  // episode the policy lags by up to its 2 earlier transitions).
+  const bool hold = train && hw_ != nullptr;
   PendingSink sink;
-  RemotePolicy policy(this, base, train ? &sink : nullptr);
-  auto r = (*actors)->actor->Run(c, policy, train ? &sink : nullptr, &cancel_current_);
+  HeldSink held;
+  RemotePolicy policy(this, base, train && !hold ? &sink : nullptr);
+  rollout::TransitionSink* episode_sink = !train ? nullptr : hold ? static_cast<rollout::TransitionSink*>(&held) : &sink;
+  if (hw_ != nullptr) {
+    char what[160];
+    std::snprintf(what, sizeof(what), "run %lld %s %lld", static_cast<long long>(a.run_id()),
+                  train ? "training episode" : "evaluation on context",
+                  static_cast<long long>(train ? a.episode() : a.context_index()));
+    hw_->BeginEpisode(&cancel_current_, what);
+  }
+  auto r = (*actors)->actor->Run(c, policy, episode_sink, &cancel_current_);
+  if (hw_ != nullptr) {
+    const std::string outcome = r.ok() ? std::string(tasks::OutcomeName(r->outcome)) : r.status().ToString();
+    if (auto abort = hw_->EndEpisode(outcome, r.ok() ? r->reason : r.status().message())) {
+      // Nothing of it is recorded: the learner is not told the episode ended, the scheduler gets
+      // a failed summary marked aborted and hands the episode out again.
+      s.aborted(true);
+      return fail(CancelledError("aborted on hardware: " + *abort));
+    }
+  }
   if (!r.ok()) return fail(r.status());
   if (train) {
+    for (size_t k = 1; k < held.all.size(); ++k) {  // hold: transition k - 1 with step k's request
+      msg::ActRequest q = base;
+      q.step(static_cast<int32_t>(k));
+      q.obs(held.all[k - 1].next_obs);
+      q.transitions().push_back(ToMsg(held.all[k - 1]));
+      auto ack = Call(std::move(q));
+      if (!ack.ok()) return fail(ack.status());
+    }
     msg::ActRequest end = base;
     end.step(policy.step());
     end.end(true);
     if (sink.pending.has_value()) end.transitions().push_back(ToMsg(*sink.pending));
+    if (!held.all.empty()) end.transitions().push_back(ToMsg(held.all.back()));
     auto ack = Call(std::move(end));
     if (!ack.ok()) return fail(ack.status());
     s.env_steps(ack->env_steps());
@@ -431,8 +492,14 @@ void WorkerService::Impl::PublishStatus() {
   s.incarnation(incarnation_);
   s.host(service::HostName());
   s.pid(static_cast<uint32_t>(getpid()));
-  for (const std::string& t : sim::SimTasks().names()) s.tasks().push_back(t);
-  s.hardware(false);
+  if (hw_ != nullptr) {
+    for (const std::string& t : hw_->tasks()) s.tasks().push_back(t);
+  } else {
+    for (const std::string& t : sim::SimTasks().names()) {
+      if (!sim::IsHardwareTask(t)) s.tasks().push_back(t);
+    }
+  }
+  s.hardware(hw_ != nullptr);
   {
     std::lock_guard<std::mutex> lock(mu_);
     s.lease_id(current_lease_);
@@ -444,6 +511,7 @@ void WorkerService::Impl::PublishStatus() {
 
 Status WorkerService::Impl::Run(const std::atomic<bool>* stop) {
   external_stop_ = stop;
+  if (hw_ != nullptr && stop != nullptr) hw_->set_stop(stop);  // Ctrl-C aborts the episode on the robot
   auto stopped = [&] { return stop_.load() || (stop != nullptr && stop->load()); };
   std::thread status([&] {
     while (!stopped()) {
