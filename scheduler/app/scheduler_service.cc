@@ -467,8 +467,9 @@ void SchedulerService::Impl::Handle(const msg::EpisodeSummary& s) {
     r.progress->Lost(lease.item);
     train_lost_ |= lease.item.kind == WorkKind::kTrain;
     r.last_error = s.error().to_string();
-    if (s.aborted()) {
-      // A hardware episode the operator or a lost robot bridge stopped: not the run's fault.
+    if (s.aborted() && w.hardware) {
+      // A hardware episode the operator or a lost robot bridge stopped: not the run's fault. Only
+      // a hardware worker may say so; from a simulation worker it counts as a failure.
       BTRL_LOG(INFO) << "scheduler: run " << r.id << ": episode aborted on " << s.worker_id().to_string() << ": "
                      << s.error().to_string() << "; it goes out again";
       return;

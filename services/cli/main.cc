@@ -32,7 +32,10 @@ constexpr const char* kUsage =
     "  db        results database maintenance: check, backup, migrate\n"
     "  report    Table 1, Fig. 4a/4b and an index.html of one sweep (read-only)\n"
     "  pki       DDS-Security: a sweep's CA, identities per role, signed permissions, revocation\n"
-    "  scheduler | learner | worker   the service's processes (what `btrl up` starts)\n";
+    "  scheduler | learner | worker   the service's processes (what `btrl up` starts);\n"
+    "            `worker --hardware --robot ID` attaches a robot through the robot bridge\n"
+    "  robot-sim the Bullet pivoting robot in real time behind the robot bridge (docs/robot-bridge.md)\n"
+    "  hw        ready | abort --robot ID: the operator's signals to a hardware worker\n";
 
 bool IsMlCommand(const std::string& c) { return c == "train" || c == "bench" || c == "learner"; }
 

@@ -127,6 +127,7 @@ class LearnerService::Impl {
   std::atomic<bool> status_due_{false};  // publish before the next period (a run was placed)
   std::unique_ptr<dds::Participant> dds_;
   dds::Writer<msg::ActReply> reply_w_;
+  std::atomic<uint64_t> reply_write_failures_{0};  // action replies Fast DDS refused (logged on the 1st, every 1000th)
   dds::Writer<msg::LearnerStatus> status_w_;
   dds::Writer<msg::CheckpointChunk> chunk_w_;
   dds::Writer<msg::PolicyWeights> weights_w_;
@@ -490,7 +491,10 @@ void LearnerService::Impl::HandleRequest(Slot& slot, const msg::ActRequest& req)
   r.action(reply->action);
   r.env_steps(reply->env_steps);
   r.gradient_steps(reply->gradient_steps);
-  reply_w_.Write(r);
+  if (!reply_w_.Write(r) && (++reply_write_failures_ == 1 || reply_write_failures_ % 1000 == 0)) {
+    Warn("could not publish an action reply (" + std::to_string(reply_write_failures_) +
+         " so far); the worker will ask again");
+  }
   e.server->Settle();  // max_policy_lag > 0: train while the worker simulates the next step
   if (reply->code == ReplyCode::kRejected) {
     Warn("rejected " + req.worker_id().to_string() + "'s request (run " + std::to_string(req.run_id()) + ", episode " +

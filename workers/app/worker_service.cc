@@ -62,7 +62,9 @@ class WorkerService::Impl {
   // scheduler's sweep status (every 0.5 s) may stop arriving after it did, before the worker
   // decides its DDS link is stale and re-creates its participant.
   static constexpr double kStaleLinkS = 3.0;
-  static constexpr double kStatusGapS = 4.0;
+  // Longer than the participant lease (5 s): a shorter outage heals by itself, and re-creating the
+  // participant then only slows the rejoin (a fresh discovery through the server).
+  static constexpr double kStatusGapS = 8.0;
 
  private:
   class RemotePolicy;
