@@ -64,6 +64,26 @@
       </rtps>
     </participant>
 
+    <!-- btrl_local without shared memory: the robot bridge's participants (worker side and
+         robot-sim / a driver's). A peer frozen or killed while it holds a Fast DDS shared-memory
+         port lock makes the other side throw "Interprocess mutex timeout" from a transport thread
+         and terminate (seen in tests/hardware/hw_e2e.sh when robot-sim was SIGSTOPped); a robot
+         driver can freeze or die, and the worker must survive it. -->
+    <participant profile_name="btrl_local_udp">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>btrl_udp_loopback</transport_id>
+        </userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>5</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
     <participant profile_name="btrl_net">
       <rtps>
         <builtin>

@@ -131,6 +131,12 @@ StatusOr<std::vector<std::string>> ParsePeers(const std::string& list) {
   return out;
 }
 
+std::string WithoutSharedMemory(const std::string& profile) {
+  if (profile == "btrl_local") return "btrl_local_udp";
+  if (profile == "btrl_net") return "btrl_udp";
+  return profile;
+}
+
 DdsOptions WithDiscoveryFromEnvironment(DdsOptions o) {
   const char* v = std::getenv(kDiscoveryServerEnv);
   if (o.discovery_servers.empty() && v != nullptr) o.discovery_servers = v;

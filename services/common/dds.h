@@ -90,6 +90,11 @@ struct DiscoveryServer {
 // Parses "IP:PORT[,IP:PORT...]"; an error names the entry that is not an IPv4 address and port.
 StatusOr<std::vector<DiscoveryServer>> ParseDiscoveryServers(const std::string& list);
 
+// The profile for a robot bridge's participant given the process's profile: the same network
+// without shared memory (btrl_local -> btrl_local_udp, btrl_net -> btrl_udp), so that a robot
+// driver frozen or killed while holding a shared-memory lock cannot take this process down.
+std::string WithoutSharedMemory(const std::string& profile);
+
 // `o` with an empty discovery_servers taken from $BTRL_DDS_DISCOVERY_SERVER and empty peers from
 // $BTRL_DDS_PEERS.
 DdsOptions WithDiscoveryFromEnvironment(DdsOptions o);

@@ -131,16 +131,20 @@ StatusOr<std::unique_ptr<WorkerService>> WorkerService::Create(const WorkerOptio
   return std::unique_ptr<WorkerService>(new WorkerService(std::move(impl)));
 }
 
-Status WorkerService::Impl::Init() { return Connect(); }
+Status WorkerService::Impl::Init() {
+  BTRL_RETURN_IF_ERROR(Connect());
+  // The robot bridge has a participant of its own, kept when the service one is re-created.
+  if (options_.hardware.has_value()) {
+    BTRL_ASSIGN_OR_RETURN(hw_, HardwareSession::Open(*options_.hardware, options_.dds, options_.worker_id, &stop_));
+  }
+  return Status::Ok();
+}
 
 Status WorkerService::Impl::Connect(double discovery_timeout_s) {
   dds::DdsOptions d = options_.dds;
   if (discovery_timeout_s > 0) d.discovery_timeout_s = std::min(d.discovery_timeout_s, discovery_timeout_s);
   d.name = "btrl worker " + options_.worker_id;
   BTRL_ASSIGN_OR_RETURN(dds_, dds::Participant::Create(d));
-  if (options_.hardware.has_value()) {
-    BTRL_ASSIGN_OR_RETURN(hw_, HardwareSession::Open(*options_.hardware, options_.dds, options_.worker_id, &stop_));
-  }
   BTRL_ASSIGN_OR_RETURN(request_w_, dds_->MakeWriter<msg::ActRequestPubSubType>(topics::kActRequest, "stream"));
   BTRL_ASSIGN_OR_RETURN(summary_w_, dds_->MakeWriter<msg::EpisodeSummaryPubSubType>(topics::kEpisodeSummary, "control"));
   BTRL_ASSIGN_OR_RETURN(status_w_, dds_->MakeWriter<msg::WorkerStatusPubSubType>(topics::kWorkerStatus, "status"));

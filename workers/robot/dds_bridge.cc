@@ -86,6 +86,7 @@ StatusOr<std::unique_ptr<DdsBridge>> DdsBridge::Open(const DdsBridgeOptions& o, 
   b->robot_ = std::make_unique<BridgeRobot>(*b->transport_, clock, bo);
   dds::DdsOptions d = o.dds;
   d.name = "btrl bridge " + o.robot_id;
+  d.participant_profile = dds::WithoutSharedMemory(d.participant_profile);
   BTRL_ASSIGN_OR_RETURN(b->dds_, dds::Participant::Create(d));
   dds::Participant& p = *b->dds_;
   const std::string& id = o.robot_id;

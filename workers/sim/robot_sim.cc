@@ -117,6 +117,7 @@ Status RobotSim::Impl::Init() {
   if (!(options_.command_timeout_s > 0)) return InvalidArgumentError("the command timeout must be > 0 s");
   dds::DdsOptions d = options_.dds;
   d.name = "btrl robot-sim " + options_.robot_id;
+  d.participant_profile = dds::WithoutSharedMemory(d.participant_profile);  // see dds.h
   BTRL_ASSIGN_OR_RETURN(dds_, dds::Participant::Create(d));
   const std::string& id = options_.robot_id;
   BTRL_ASSIGN_OR_RETURN(state_w_, dds_->MakeWriter<bmsg::RobotStatePubSubType>(robot::BridgeTopic(id, "state"), "robot_state"));
