@@ -85,13 +85,31 @@ std::string ServerList(const std::vector<DiscoveryServer>& servers) {
 
 }  // namespace
 
-StatusOr<std::vector<DiscoveryServer>> ParseDiscoveryServers(const std::string& list) {
-  std::vector<DiscoveryServer> out;
+namespace {
+
+// The entries of a comma-separated list, empty ones included (so that "a," is an error).
+std::vector<std::string> SplitCommas(const std::string& list) {
+  std::vector<std::string> out;
   size_t begin = 0;
   while (begin <= list.size()) {
     size_t end = list.find(',', begin);
     if (end == std::string::npos) end = list.size();
-    const std::string entry = list.substr(begin, end - begin);
+    out.push_back(list.substr(begin, end - begin));
+    begin = end + 1;
+  }
+  return out;
+}
+
+bool IsIpv4(const std::string& s) {
+  in_addr addr{};
+  return inet_pton(AF_INET, s.c_str(), &addr) == 1;
+}
+
+}  // namespace
+
+StatusOr<std::vector<DiscoveryServer>> ParseDiscoveryServers(const std::string& list) {
+  std::vector<DiscoveryServer> out;
+  for (const std::string& entry : SplitCommas(list)) {
     const std::string what = "discovery server '" + entry + "' (entry " + std::to_string(out.size()) + " of '" + list +
                              "'): expected IPv4:PORT, e.g. 10.0.0.1:11811";
     const size_t colon = entry.rfind(':');
@@ -100,33 +118,24 @@ StatusOr<std::vector<DiscoveryServer>> ParseDiscoveryServers(const std::string& 
     d.id = static_cast<int>(out.size());
     d.ip = entry.substr(0, colon);
     const std::string port = entry.substr(colon + 1);
-    in_addr addr{};
-    if (inet_pton(AF_INET, d.ip.c_str(), &addr) != 1) return InvalidArgumentError(what + " (bad address)");
+    if (!IsIpv4(d.ip)) return InvalidArgumentError(what + " (bad address)");
     char* port_end = nullptr;
     const long p = port.empty() ? -1 : std::strtol(port.c_str(), &port_end, 10);
     if (p < 1 || p > 65535 || *port_end != '\0') return InvalidArgumentError(what + " (port must be 1..65535)");
     d.port = static_cast<int>(p);
     if (d.id > 255) return InvalidArgumentError("more than 256 discovery servers in '" + list + "'");
     out.push_back(d);
-    begin = end + 1;
   }
   return out;
 }
 
 StatusOr<std::vector<std::string>> ParsePeers(const std::string& list) {
-  std::vector<std::string> out;
-  size_t begin = 0;
-  while (begin <= list.size()) {
-    size_t end = list.find(',', begin);
-    if (end == std::string::npos) end = list.size();
-    const std::string entry = list.substr(begin, end - begin);
-    in_addr addr{};
-    if (inet_pton(AF_INET, entry.c_str(), &addr) != 1) {
-      return InvalidArgumentError("DDS peer '" + entry + "' (entry " + std::to_string(out.size()) + " of '" + list +
+  std::vector<std::string> out = SplitCommas(list);
+  for (size_t k = 0; k < out.size(); ++k) {
+    if (!IsIpv4(out[k])) {
+      return InvalidArgumentError("DDS peer '" + out[k] + "' (entry " + std::to_string(k) + " of '" + list +
                                   "'): expected an IPv4 address, e.g. 10.0.0.2");
     }
-    out.push_back(entry);
-    begin = end + 1;
   }
   return out;
 }

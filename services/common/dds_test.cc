@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <condition_variable>
+#include <memory>
 #include <mutex>
 #include <set>
 #include <thread>
@@ -96,6 +97,22 @@ TEST(DdsProfilesTest, WeightsOfManyRunsAllArrive) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   EXPECT_EQ(seen.WaitFor(kRuns, 15), static_cast<size_t>(kRuns));
+}
+
+// A worker status written by `pub` reaches a reader of `sub` (within 5 s of matching, 10 s to arrive).
+void ExpectStatusArrives(Participant& sub, Participant& pub, const std::string& id) {
+  auto seen = std::make_shared<KeySet>();  // the reader outlives this call
+  ASSERT_TRUE(sub.MakeReader<msg::WorkerStatusPubSubType>(
+                     topics::kWorkerStatus, "status",
+                     [seen](const msg::WorkerStatus& s, const auto&) { seen->Add(s.worker_id().to_string()); })
+                  .ok());
+  auto w = pub.MakeWriter<msg::WorkerStatusPubSubType>(topics::kWorkerStatus, "status");
+  ASSERT_TRUE(w.ok());
+  WaitMatched(*w);
+  msg::WorkerStatus s;
+  s.worker_id(id);
+  ASSERT_TRUE(w->Write(s));
+  EXPECT_EQ(seen->WaitFor(1, 10), 1u);
 }
 
 TEST(DiscoveryServersTest, ParsesAListOfAddressesWithTheirServerIds) {
@@ -195,18 +212,7 @@ TEST(DiscoveryServersTest, ClientsOfOneServerFindEachOtherAndExchangeData) {
   auto pub = Participant::Create(ClientOptions("ds-writer", port));
   ASSERT_TRUE(sub.ok()) << sub.status().message();
   ASSERT_TRUE(pub.ok()) << pub.status().message();
-  KeySet seen;
-  ASSERT_TRUE((*sub)->MakeReader<msg::WorkerStatusPubSubType>(
-                     topics::kWorkerStatus, "status",
-                     [&](const msg::WorkerStatus& s, const auto&) { seen.Add(s.worker_id().to_string()); })
-                  .ok());
-  auto w = (*pub)->MakeWriter<msg::WorkerStatusPubSubType>(topics::kWorkerStatus, "status");
-  ASSERT_TRUE(w.ok());
-  WaitMatched(*w);
-  msg::WorkerStatus s;
-  s.worker_id("through-the-server");
-  ASSERT_TRUE(w->Write(s));
-  EXPECT_EQ(seen.WaitFor(1, 10), 1u);
+  ExpectStatusArrives(**sub, **pub, "through-the-server");
 }
 
 TEST(DiscoveryServersTest, ABadServerListIsRefusedBeforeAnythingIsCreated) {
@@ -281,18 +287,7 @@ TEST(PeersTest, ParticipantsAnnouncedByUnicastFindEachOtherAndExchangeData) {
   auto pub = Participant::Create(o);
   ASSERT_TRUE(sub.ok()) << sub.status().message();
   ASSERT_TRUE(pub.ok()) << pub.status().message();
-  KeySet seen;
-  ASSERT_TRUE((*sub)->MakeReader<msg::WorkerStatusPubSubType>(
-                     topics::kWorkerStatus, "status",
-                     [&](const msg::WorkerStatus& s, const auto&) { seen.Add(s.worker_id().to_string()); })
-                  .ok());
-  auto w = (*pub)->MakeWriter<msg::WorkerStatusPubSubType>(topics::kWorkerStatus, "status");
-  ASSERT_TRUE(w.ok());
-  WaitMatched(*w);
-  msg::WorkerStatus s;
-  s.worker_id("by-unicast");
-  ASSERT_TRUE(w->Write(s));
-  EXPECT_EQ(seen.WaitFor(1, 10), 1u);
+  ExpectStatusArrives(**sub, **pub, "by-unicast");
 }
 
 }  // namespace

@@ -82,6 +82,7 @@ class WorkerService::Impl {
   // Sends `req` and waits for its reply (same lease and step), resending on RETRY.
   StatusOr<msg::ActReply> Call(msg::ActRequest req);
   bool Cancelled(uint64_t lease);
+  bool Stopping() const { return stop_.load() || (external_stop_ != nullptr && external_stop_->load()); }
   void PublishStatus();
 
   WorkerOptions options_;
@@ -230,10 +231,10 @@ void WorkerService::Impl::RelinkIfStale() {
     BTRL_LOG(WARNING) << "worker " << options_.worker_id << ": re-creating the DDS participant failed: "
                       << st.message() << "; retrying in 1 s";
     dds_.reset();
-    for (int i = 0; i < 10 && !stop_.load() && !(external_stop_ != nullptr && external_stop_->load()); ++i) {
+    for (int i = 0; i < 10 && !Stopping(); ++i) {
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
-    if (stop_.load() || (external_stop_ != nullptr && external_stop_->load())) return;
+    if (Stopping()) return;
   }
   reported_silent_since_.store(0);
   last_sweep_status_.store(0);
@@ -264,7 +265,7 @@ void WorkerService::Impl::OnReply(const msg::ActReply& r) {
 }
 
 bool WorkerService::Impl::Cancelled(uint64_t lease) {
-  return cancel_current_.load() || stop_.load() || (external_stop_ != nullptr && external_stop_->load());
+  return cancel_current_.load() || Stopping();
 }
 
 // Sends a request and waits for its reply. The stream topic is volatile: a request written before
