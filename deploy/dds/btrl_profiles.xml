@@ -13,9 +13,17 @@
                  shared memory would bypass the network; tests/multihost uses it.
 
   Endpoints (data_writer / data_reader):
-    stream   the action request/reply stream of central inference: reliable, keep-all, 5 ms
-             heartbeats and no NACK delays (Fast DDS's 3 s default heartbeat stalls a reliable
-             stream that loses one sample), async-free (small samples, latency first).
+    rpc      central inference's action requests and replies: best-effort, keep-last, volatile.
+             The request/reply protocol recovers a lost message itself (the worker asks again;
+             the learner answers a repeat from its cache and stores a repeated transition once),
+             so DDS reliability only added cost, and worse: after one worker's link was down a
+             few seconds, the learner's reliable keep-all reply writer and another worker's
+             reader went on exchanging GAP, HEARTBEAT and ACKNACK for the same ~5,000 sequence
+             numbers hundreds of times a second (tshark), the reader's receive thread at 90% CPU
+             in StatefulReader::processGapMsg, every action reply 0.3-0.6 s late, and the sweep
+             at under 1 episode/s (docs/multihost.md).
+    stream   transition batches: reliable, keep-all, 5 ms heartbeats and no NACK delays (Fast
+             DDS's 3 s default heartbeat stalls a reliable stream that loses one sample).
     control  assignments, summaries, placements, sweep requests: reliable, keep-all, 10 ms heartbeats.
     status   periodic state (worker/learner/sweep status): reliable, keep-last 1 per instance,
              volatile; the next sample replaces a lost one.
@@ -144,6 +152,31 @@
       <times>
         <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
       </times>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+    </data_reader>
+
+    <data_writer profile_name="rpc">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+    </data_writer>
+    <data_reader profile_name="rpc">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1024</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>1024</max_samples>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
       <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
 

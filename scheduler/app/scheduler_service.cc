@@ -68,6 +68,10 @@ struct RunState {
   std::map<int64_t, dds::ChunkAssembly> chunks;  // by episodes_done
   std::map<WorkItem, int> failures;
   std::string last_error;
+  // The stall watch (CheckStalls): when train_done last moved, and its value then.
+  double train_moved_at = 0;
+  int64_t train_seen = -1;
+  double stall_logged_at = 0;
 };
 
 struct SweepState {
@@ -105,6 +109,7 @@ struct LearnerView {
   double steps_per_s = 0;
   double busy = 0;
   std::map<int64_t, uint64_t> hosted;  // run -> epoch, as it reports
+  std::map<int64_t, int64_t> hosted_done;  // run -> training episodes done there, as it reports
 };
 
 struct Lease {
@@ -139,6 +144,10 @@ class SchedulerService::Impl {
   Status LoadUnfinished();
   Status AddRun(int64_t sweep_id, int64_t run_id, const config::RunSpec& spec, const config::SweepConfig& config);
   void CheckLiveness(double now);
+  // Logs a placed run whose training has not moved for kStallS: what the scheduler has out, and
+  // how far its learner says it is (a disagreement between the two shows there).
+  void CheckStalls(double now);
+  static constexpr double kStallS = 10.0;
   void LoseLearner(const std::string& id, const std::string& why);
   void Unplace(RunState& r, bool rewind = true);
   void Place(double now);
@@ -434,8 +443,12 @@ void SchedulerService::Impl::Handle(const msg::LearnerStatus& s) {
   l.steps_per_s = s.gradient_steps_per_s();
   l.busy = s.busy_fraction();
   l.hosted.clear();
+  l.hosted_done.clear();
   if (s.scheduler_incarnation() == incarnation_) {
-    for (const msg::HostedRun& h : s.runs()) l.hosted[h.run_id()] = h.run_epoch();
+    for (const msg::HostedRun& h : s.runs()) {
+      l.hosted[h.run_id()] = h.run_epoch();
+      l.hosted_done[h.run_id()] = h.episodes_done();
+    }
   }
   for (auto& [id, r] : runs_) {
     if (r.phase == RunState::kPlaced && r.learner == s.learner_id().to_string() && !r.ready) {
@@ -608,6 +621,40 @@ void SchedulerService::Impl::CheckLiveness(double now) {
     if (now - l.last_seen > options_.learner_timeout_s) lost.push_back(id);
   }
   for (const std::string& id : lost) LoseLearner(id, "silent for " + std::to_string(options_.learner_timeout_s) + " s");
+}
+
+void SchedulerService::Impl::CheckStalls(double now) {
+  for (auto& [id, r] : runs_) {
+    if (r.progress == nullptr) continue;
+    const int64_t done = r.progress->train_done();
+    if (r.phase != RunState::kPlaced || !r.ready || done != r.train_seen || done == r.options.episodes ||
+        sweeps_[r.sweep_id].stopped) {
+      r.train_seen = done;
+      r.train_moved_at = now;
+      continue;
+    }
+    if (now - r.train_moved_at < kStallS || now - r.stall_logged_at < kStallS) continue;
+    r.stall_logged_at = now;
+    std::string out;
+    for (const auto& [lease_id, l] : leases_) {
+      if (l.run != id) continue;
+      auto w = workers_.find(l.worker);
+      out += std::string(out.empty() ? "" : ", ") + (l.item.kind == WorkKind::kTrain ? "train " : "eval ") +
+             std::to_string(l.item.episode) + " on " + l.worker + " for " + std::to_string(static_cast<int>(now - l.sent)) +
+             " s" + (w != workers_.end() && w->second.alive ? "" : " (silent)");
+    }
+    std::string at_learner = "does not report it";
+    if (auto lv = learners_.find(r.learner); lv != learners_.end()) {
+      auto h = lv->second.hosted.find(id);
+      if (h != lv->second.hosted.end()) {
+        at_learner = "reports placement " + std::to_string(h->second) + " at " +
+                     std::to_string(lv->second.hosted_done[id]) + " training episodes";
+      }
+    }
+    BTRL_LOG(WARNING) << "scheduler: run " << id << " (placement " << r.epoch << "): no training episode back for "
+                      << static_cast<int>(now - r.train_moved_at) << " s at " << done << " of " << r.options.episodes
+                      << "; out: " << (out.empty() ? "nothing" : out) << "; learner " << r.learner << " " << at_learner;
+  }
 }
 
 Status SchedulerService::Impl::SendPlacement(RunState& r) {
@@ -980,6 +1027,7 @@ Status SchedulerService::Impl::Run(const std::atomic<bool>* stop) {
     const double now = service::MonotonicSeconds();
     if (now - last_maintenance_ > 0.1) {
       CheckLiveness(now);
+      CheckStalls(now);
       Place(now);
       last_maintenance_ = now;
     } else if (place_due_) {

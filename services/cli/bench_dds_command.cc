@@ -44,7 +44,7 @@ double Pct(std::vector<double> v, double p) {
 int Reader(const dds::DdsOptions& d, int report_fd) {
   auto p = dds::Participant::Create(d);
   if (!p.ok()) return FailWith("bench-dds reader", p.status());
-  auto reply_w = (*p)->MakeWriter<msg::ActReplyPubSubType>(topics::kActReply, "stream");
+  auto reply_w = (*p)->MakeWriter<msg::ActReplyPubSubType>(topics::kActReply, "rpc");
   if (!reply_w.ok()) return 1;
   std::mutex mu;
   std::condition_variable cv;
@@ -66,7 +66,7 @@ int Reader(const dds::DdsOptions& d, int report_fd) {
         received += b.transitions().size();
       });
   Status s2 = (*p)->MakeReader<msg::ActRequestPubSubType>(
-      topics::kActRequest, "stream", [&](const msg::ActRequest& r, const auto&) {
+      topics::kActRequest, "rpc", [&](const msg::ActRequest& r, const auto&) {
         msg::ActReply rep;
         rep.protocol(msg::kProtocolVersion);
         rep.lease_id(r.lease_id());
@@ -144,7 +144,7 @@ int BenchDdsCommand(const std::vector<std::string>& args) {
   auto p = dds::Participant::Create(d);
   if (!p.ok()) return FailWith("bench-dds", p.status());
   auto tw = (*p)->MakeWriter<msg::TransitionBatchPubSubType>(topics::kTransitions, "stream");
-  auto rw = (*p)->MakeWriter<msg::ActRequestPubSubType>(topics::kActRequest, "stream");
+  auto rw = (*p)->MakeWriter<msg::ActRequestPubSubType>(topics::kActRequest, "rpc");
   auto ww = (*p)->MakeWriter<msg::PolicyWeightsPubSubType>(topics::kWeights, "weights");
   // With DDS-Security the writer runs as a worker identity, which may not publish weights.
   const bool secure = !(*p)->options().security_dir.empty();
@@ -153,7 +153,7 @@ int BenchDdsCommand(const std::vector<std::string>& args) {
   std::mutex mu;
   std::condition_variable cv;
   std::optional<uint64_t> got_step;
-  Status rs = (*p)->MakeReader<msg::ActReplyPubSubType>(topics::kActReply, "stream",
+  Status rs = (*p)->MakeReader<msg::ActReplyPubSubType>(topics::kActReply, "rpc",
                                                         [&](const msg::ActReply& r, const auto&) {
                                                           std::lock_guard<std::mutex> l(mu);
                                                           got_step = r.step();

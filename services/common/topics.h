@@ -6,8 +6,8 @@ namespace btrl::dds::topics {
 
 inline constexpr const char* kWorkerStatus = "rt/btrl/worker/status";         // status
 inline constexpr const char* kAssign = "rt/btrl/assign";                       // control
-inline constexpr const char* kActRequest = "rt/btrl/act/request";              // stream
-inline constexpr const char* kActReply = "rt/btrl/act/reply";                  // stream
+inline constexpr const char* kActRequest = "rt/btrl/act/request";              // rpc
+inline constexpr const char* kActReply = "rt/btrl/act/reply";                  // rpc
 inline constexpr const char* kTransitions = "rt/btrl/transitions";             // stream
 inline constexpr const char* kEpisodeSummary = "rt/btrl/episode/summary";      // control
 inline constexpr const char* kLearnerStatus = "rt/btrl/learner/status";        // status

@@ -183,7 +183,7 @@ Status LearnerService::Impl::Init() {
   dds::DdsOptions d = options_.dds;
   d.name = "btrl learner " + options_.learner_id;
   BTRL_ASSIGN_OR_RETURN(dds_, dds::Participant::Create(d));
-  BTRL_ASSIGN_OR_RETURN(reply_w_, dds_->MakeWriter<msg::ActReplyPubSubType>(topics::kActReply, "stream"));
+  BTRL_ASSIGN_OR_RETURN(reply_w_, dds_->MakeWriter<msg::ActReplyPubSubType>(topics::kActReply, "rpc"));
   BTRL_ASSIGN_OR_RETURN(status_w_, dds_->MakeWriter<msg::LearnerStatusPubSubType>(topics::kLearnerStatus, "status"));
   BTRL_ASSIGN_OR_RETURN(chunk_w_, dds_->MakeWriter<msg::CheckpointChunkPubSubType>(topics::kCheckpointUp, "bulk"));
   BTRL_ASSIGN_OR_RETURN(weights_w_, dds_->MakeWriter<msg::PolicyWeightsPubSubType>(topics::kWeights, "weights"));
@@ -192,7 +192,7 @@ Status LearnerService::Impl::Init() {
     slots_[i]->thread = std::thread([this, i] { SlotLoop(i); });
   }
   BTRL_RETURN_IF_ERROR(dds_->MakeReader<msg::ActRequestPubSubType>(
-      topics::kActRequest, "stream", [this](const msg::ActRequest& r, const auto&) { OnRequest(r); }));
+      topics::kActRequest, "rpc", [this](const msg::ActRequest& r, const auto&) { OnRequest(r); }));
   BTRL_RETURN_IF_ERROR(dds_->MakeReader<msg::RunPlacementPubSubType>(
       topics::kPlacement, "control", [this](const msg::RunPlacement& p, const auto&) { OnPlacement(p); }));
   BTRL_RETURN_IF_ERROR(dds_->MakeReader<msg::CheckpointChunkPubSubType>(
@@ -476,7 +476,11 @@ void LearnerService::Impl::HandleRequest(Slot& slot, const msg::ActRequest& req)
   a.end = req.end();
   auto reply = e.server->Handle(a);
   if (!reply.has_value()) {
-    e.held.push_back(req);
+    // A worker repeats an unanswered request (best-effort topics): keep one copy of each.
+    const bool repeat = std::any_of(e.held.begin(), e.held.end(), [&](const msg::ActRequest& h) {
+      return h.lease_id() == req.lease_id() && h.step() == req.step() && h.end() == req.end();
+    });
+    if (!repeat) e.held.push_back(req);
     return;
   }
   msg::ActReply r;

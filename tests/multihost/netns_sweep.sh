@@ -114,7 +114,7 @@ methods: ["bt-sac"]
 num_contexts: [2, 3]
 num_seeds: 1
 base_seed: 5
-episodes: 2000
+episodes: 4000
 checkpoint_every: 400
 evaluation { eval_every: 400 num_validation: 4 }
 sac { batch_size: 32 learning_starts: 20 hidden: [32, 32] }
@@ -230,7 +230,7 @@ if [ "$FAULT" = 1 ]; then
   # Episodes committed per worker every 0.5 s while the link is down (the scheduler commits a
   # run's episodes in batches, with its checkpoints: the counts move in steps).
   # Down for 9 s, or from 4 s on (the scheduler calls a worker silent after 2 s) as soon as 600 of
-  # the sweep's 4000 episodes are done, so that enough of it is left for host a to rejoin whatever
+  # the sweep's 8000 episodes are done, so that enough of it is left for host a to rejoin whatever
   # the load (its episode in flight first waits out its 5 s action timeout).
   : >"$T/timeline"
   for k in $(seq 1 40); do
@@ -277,7 +277,7 @@ if wait "$LAUNCH"; then
     fail "the sweep across hosts differs from the one-host sweep: $(diff "$T/one.csv" "$T/net.csv" | head -6)"
   fi
   counts=$("$BTRL" sql --db "$T/net.db" --format csv "SELECT COUNT(*), COUNT(DISTINCT run_id || '/' || episode) FROM episodes" | tail -1)
-  [ "$counts" = "4000,4000" ] && pass "every episode committed once ($counts)" || fail "episodes (rows, distinct): $counts, expected 4000,4000"
+  [ "$counts" = "8000,8000" ] && pass "every episode committed once ($counts)" || fail "episodes (rows, distinct): $counts, expected 8000,8000"
 else
   fail "the sweep across hosts did not finish: $(tail -3 "$T/net.err") / scheduler: $(tail -3 "$T/scheduler.log")"
 fi

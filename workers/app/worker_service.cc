@@ -65,6 +65,11 @@ class WorkerService::Impl {
   // Longer than the participant lease (5 s): a shorter outage heals by itself, and re-creating the
   // participant then only slows the rejoin (a fresh discovery through the server).
   static constexpr double kStatusGapS = 8.0;
+  // Call's resend schedule for an unanswered action request (best-effort topics): first after
+  // kFirstResendS, doubling up to every kMaxResendS. A lost request costs about kFirstResendS; a
+  // request the learner holds (its episode's predecessor still running) is repeated a few times.
+  static constexpr double kFirstResendS = 0.2;
+  static constexpr double kMaxResendS = 2.0;
 
  private:
   class RemotePolicy;
@@ -146,13 +151,13 @@ Status WorkerService::Impl::Connect(double discovery_timeout_s) {
   if (discovery_timeout_s > 0) d.discovery_timeout_s = std::min(d.discovery_timeout_s, discovery_timeout_s);
   d.name = "btrl worker " + options_.worker_id;
   BTRL_ASSIGN_OR_RETURN(dds_, dds::Participant::Create(d));
-  BTRL_ASSIGN_OR_RETURN(request_w_, dds_->MakeWriter<msg::ActRequestPubSubType>(topics::kActRequest, "stream"));
+  BTRL_ASSIGN_OR_RETURN(request_w_, dds_->MakeWriter<msg::ActRequestPubSubType>(topics::kActRequest, "rpc"));
   BTRL_ASSIGN_OR_RETURN(summary_w_, dds_->MakeWriter<msg::EpisodeSummaryPubSubType>(topics::kEpisodeSummary, "control"));
   BTRL_ASSIGN_OR_RETURN(status_w_, dds_->MakeWriter<msg::WorkerStatusPubSubType>(topics::kWorkerStatus, "status"));
   BTRL_RETURN_IF_ERROR(dds_->MakeReader<msg::EpisodeAssignmentPubSubType>(
       topics::kAssign, "control", [this](const msg::EpisodeAssignment& a, const auto&) { OnAssignment(a); }));
   BTRL_RETURN_IF_ERROR(dds_->MakeReader<msg::ActReplyPubSubType>(
-      topics::kActReply, "stream", [this](const msg::ActReply& r, const auto&) { OnReply(r); }));
+      topics::kActReply, "rpc", [this](const msg::ActReply& r, const auto&) { OnReply(r); }));
   // The scheduler's view of this worker, for RelinkIfStale. Optional: a DDS-Security identity
   // issued before workers were granted the sweep status may not read it.
   Status watch = dds_->MakeReader<msg::SweepStatusPubSubType>(
@@ -268,12 +273,14 @@ bool WorkerService::Impl::Cancelled(uint64_t lease) {
   return cancel_current_.load() || Stopping();
 }
 
-// Sends a request and waits for its reply. The stream topic is volatile: a request written before
-// the learner's reader has matched this writer (discovery, and the DDS-Security handshake, can take
-// seconds across hosts) is never delivered, and so is a reply written before ours has matched. So
-// nothing is sent until a reader is matched, and an unanswered request is sent again after 1, 2, 4
-// and then every 8 s. A repeat is harmless: the learner answers a repeated (episode, step) from its
-// cache and stores a repeated transition once (services/learner/run_server.h).
+// Sends a request and waits for its reply. The request and reply topics are best-effort and
+// volatile (profile "rpc", deploy/dds/btrl_profiles.xml): a message can be lost on the network, and
+// one written before the other side's endpoint has matched (discovery, and the DDS-Security
+// handshake, can take seconds across hosts) is never delivered. So nothing is sent until a learner
+// reader is matched, and an unanswered request is sent again after 0.2, 0.4, 0.8, 1.6 s and then
+// every 2 s. A repeat is harmless: the learner answers a repeated (episode, step) from its cache,
+// stores a repeated transition once (services/learner/run_server.h) and keeps one copy of a
+// request it holds.
 StatusOr<msg::ActReply> WorkerService::Impl::Call(msg::ActRequest req) {
   const double deadline = service::MonotonicSeconds() + options_.action_timeout_s;
   for (;;) {
@@ -282,7 +289,7 @@ StatusOr<msg::ActReply> WorkerService::Impl::Call(msg::ActRequest req) {
       reply_.reset();
     }
     double next_send = service::MonotonicSeconds();
-    double resend_after = 1.0;
+    double resend_after = kFirstResendS;
     int sent = 0;
     std::unique_lock<std::mutex> lock(mu_);
     for (;;) {
@@ -303,7 +310,7 @@ StatusOr<msg::ActReply> WorkerService::Impl::Call(msg::ActRequest req) {
         if (!ok) return UnavailableError("could not publish the action request");
         ++sent;
         next_send = now + resend_after;
-        resend_after = std::min(8.0, 2 * resend_after);
+        resend_after = std::min(kMaxResendS, 2 * resend_after);
         continue;  // the reply may have come while unlocked
       }
       cv_.wait_for(lock, std::chrono::milliseconds(sent == 0 ? 5 : 50));
