@@ -110,6 +110,7 @@ struct LearnerView {
   double busy = 0;
   std::map<int64_t, uint64_t> hosted;  // run -> epoch, as it reports
   std::map<int64_t, int64_t> hosted_done;  // run -> training episodes done there, as it reports
+  std::map<std::pair<int64_t, uint64_t>, double> drops_sent;  // stale (run, epoch) -> when its drop went
 };
 
 struct Lease {
@@ -144,6 +145,9 @@ class SchedulerService::Impl {
   Status LoadUnfinished();
   Status AddRun(int64_t sweep_id, int64_t run_id, const config::RunSpec& spec, const config::SweepConfig& config);
   void CheckLiveness(double now);
+  // Tells learner `id` to drop each run it reports that is not placed there at that epoch (any
+  // more): a learner the scheduler gave up on (silent past its timeout) keeps its runs until then.
+  void DropStaleRuns(const std::string& id, LearnerView& l);
   // Logs a placed run whose training has not moved for kStallS: what the scheduler has out, and
   // how far its learner says it is (a disagreement between the two shows there).
   void CheckStalls(double now);
@@ -450,6 +454,7 @@ void SchedulerService::Impl::Handle(const msg::LearnerStatus& s) {
       l.hosted_done[h.run_id()] = h.episodes_done();
     }
   }
+  DropStaleRuns(s.learner_id().to_string(), l);
   for (auto& [id, r] : runs_) {
     if (r.phase == RunState::kPlaced && r.learner == s.learner_id().to_string() && !r.ready) {
       auto h = l.hosted.find(id);
@@ -579,6 +584,7 @@ void SchedulerService::Impl::Unplace(RunState& r, bool rewind) {
     p.learner_id(r.learner);
     p.scheduler_incarnation(incarnation_);
     p.run_id(r.id);
+    p.run_epoch(r.epoch);
     p.drop(true);
     place_w_.Write(p);
   }
@@ -621,6 +627,30 @@ void SchedulerService::Impl::CheckLiveness(double now) {
     if (now - l.last_seen > options_.learner_timeout_s) lost.push_back(id);
   }
   for (const std::string& id : lost) LoseLearner(id, "silent for " + std::to_string(options_.learner_timeout_s) + " s");
+}
+
+void SchedulerService::Impl::DropStaleRuns(const std::string& id, LearnerView& l) {
+  const double now = service::MonotonicSeconds();
+  for (auto it = l.drops_sent.begin(); it != l.drops_sent.end();) {
+    it = now - it->second > 10 ? l.drops_sent.erase(it) : std::next(it);
+  }
+  for (const auto& [run_id, epoch] : l.hosted) {
+    auto r = runs_.find(run_id);
+    if (r != runs_.end() && r->second.learner == id && r->second.epoch == epoch) continue;
+    auto [sent, fresh] = l.drops_sent.try_emplace({run_id, epoch}, now);
+    if (!fresh && now - sent->second < 2) continue;
+    sent->second = now;
+    BTRL_LOG(INFO) << "scheduler: learner " << id << " still hosts run " << run_id << " placement " << epoch
+                   << ", which is no longer placed there; telling it to drop it";
+    msg::RunPlacement p;
+    p.protocol(msg::kProtocolVersion);
+    p.learner_id(id);
+    p.scheduler_incarnation(incarnation_);
+    p.run_id(run_id);
+    p.run_epoch(epoch);
+    p.drop(true);
+    place_w_.Write(p);
+  }
 }
 
 void SchedulerService::Impl::CheckStalls(double now) {

@@ -9,6 +9,7 @@
 #include <map>
 #include <mutex>
 #include <set>
+#include <shared_mutex>
 #include <thread>
 #include <vector>
 
@@ -16,6 +17,7 @@
 #include "core/rl/math_setup.h"
 #include "idl/dds/btrlPubSubTypes.h"
 #include "services/common/process.h"
+#include "services/common/stale_link.h"
 #include "services/common/checkpoint_chunks.h"
 #include "services/common/topics.h"
 #include "services/learner/run_server.h"
@@ -104,6 +106,12 @@ class LearnerService::Impl {
     double busy_s = 0;  // seconds spent on work, cumulative
   };
 
+  // The participant, its writers and readers; discovery_timeout_s > 0 overrides the options'.
+  Status Connect(double discovery_timeout_s = 0);
+  // Re-creates the participant when link_watch_ says the DDS link is stale (a network outage
+  // longer than the participant lease; services/common/stale_link.h). The runs stay on their slots.
+  void RelinkIfStale();
+  void OnSweepStatus(const msg::SweepStatus& s);
   void Shutdown();
   void Push(int slot, Work w);
   void SlotLoop(int index);
@@ -125,7 +133,11 @@ class LearnerService::Impl {
   uint64_t incarnation_ = service::NewIncarnation();
   std::atomic<bool> stop_{false};
   std::atomic<bool> status_due_{false};  // publish before the next period (a run was placed)
+  // Held shared by every thread that writes, exclusively by RelinkIfStale while it swaps dds_.
+  // A DDS callback only tries it (the swap deletes the readers, which waits for their callbacks).
+  std::shared_mutex dds_mu_;
   std::unique_ptr<dds::Participant> dds_;
+  service::StaleLinkWatch link_watch_;
   dds::Writer<msg::ActReply> reply_w_;
   std::atomic<uint64_t> reply_write_failures_{0};  // action replies Fast DDS refused (logged on the 1st, every 1000th)
   dds::Writer<msg::LearnerStatus> status_w_;
@@ -148,6 +160,7 @@ class LearnerService::Impl {
   int64_t last_steps_ = 0;
   double last_busy_ = 0;
   double last_status_ = 0;
+  int relinks_ = 0;
 };
 
 LearnerService::LearnerService(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -180,24 +193,69 @@ void LearnerService::Impl::Warn(const std::string& what) {
 }
 
 Status LearnerService::Impl::Init() {
+  for (int i = 0; i < options_.slots; ++i) slots_.push_back(std::make_unique<Slot>());
+  BTRL_RETURN_IF_ERROR(Connect());
+  for (int i = 0; i < options_.slots; ++i) {
+    slots_[i]->thread = std::thread([this, i] { SlotLoop(i); });
+  }
+  return Status::Ok();
+}
+
+Status LearnerService::Impl::Connect(double discovery_timeout_s) {
   dds::DdsOptions d = options_.dds;
+  if (discovery_timeout_s > 0) d.discovery_timeout_s = std::min(d.discovery_timeout_s, discovery_timeout_s);
   d.name = "btrl learner " + options_.learner_id;
   BTRL_ASSIGN_OR_RETURN(dds_, dds::Participant::Create(d));
   BTRL_ASSIGN_OR_RETURN(reply_w_, dds_->MakeWriter<msg::ActReplyPubSubType>(topics::kActReply, "rpc"));
   BTRL_ASSIGN_OR_RETURN(status_w_, dds_->MakeWriter<msg::LearnerStatusPubSubType>(topics::kLearnerStatus, "status"));
   BTRL_ASSIGN_OR_RETURN(chunk_w_, dds_->MakeWriter<msg::CheckpointChunkPubSubType>(topics::kCheckpointUp, "bulk"));
   BTRL_ASSIGN_OR_RETURN(weights_w_, dds_->MakeWriter<msg::PolicyWeightsPubSubType>(topics::kWeights, "weights"));
-  for (int i = 0; i < options_.slots; ++i) slots_.push_back(std::make_unique<Slot>());
-  for (int i = 0; i < options_.slots; ++i) {
-    slots_[i]->thread = std::thread([this, i] { SlotLoop(i); });
-  }
   BTRL_RETURN_IF_ERROR(dds_->MakeReader<msg::ActRequestPubSubType>(
       topics::kActRequest, "rpc", [this](const msg::ActRequest& r, const auto&) { OnRequest(r); }));
   BTRL_RETURN_IF_ERROR(dds_->MakeReader<msg::RunPlacementPubSubType>(
       topics::kPlacement, "control", [this](const msg::RunPlacement& p, const auto&) { OnPlacement(p); }));
   BTRL_RETURN_IF_ERROR(dds_->MakeReader<msg::CheckpointChunkPubSubType>(
       topics::kCheckpointDown, "bulk", [this](const msg::CheckpointChunk& c, const auto&) { OnChunk(c); }));
+  // The scheduler's view of this learner, for RelinkIfStale. Optional: a DDS-Security identity
+  // issued before learners were granted the sweep status may not read it.
+  Status watch = dds_->MakeReader<msg::SweepStatusPubSubType>(
+      topics::kSweepStatus, "status", [this](const msg::SweepStatus& s, const auto&) { OnSweepStatus(s); });
+  if (!watch.ok() && relinks_ == 0) {
+    BTRL_LOG(WARNING) << "learner " << options_.learner_id << ": cannot read the sweep status (" << watch.message()
+                      << "); a stale DDS link after a network outage will not be noticed (re-issue the identity "
+                         "with `btrl pki issue`)";
+  }
   return Status::Ok();
+}
+
+void LearnerService::Impl::OnSweepStatus(const msg::SweepStatus& s) {
+  if (s.protocol() != msg::kProtocolVersion) return;
+  bool heard = false;  // the scheduler lists the slots of every learner it hears
+  for (const msg::SlotLoad& l : s.slots()) heard |= l.learner_id().to_string() == options_.learner_id;
+  link_watch_.Heard(service::MonotonicSeconds(), heard);
+}
+
+void LearnerService::Impl::RelinkIfStale() {
+  const std::optional<std::string> why = link_watch_.Check(service::MonotonicSeconds());
+  if (!why.has_value()) return;
+  BTRL_LOG(WARNING) << "learner " << options_.learner_id << ": " << *why
+                    << ": the DDS link looks stale (a network outage?); re-creating the DDS participant";
+  std::unique_lock<std::shared_mutex> lock(dds_mu_);
+  ++relinks_;
+  link_watch_.Relinked();
+  dds_.reset();  // its listeners are gone before anything else is
+  for (;;) {
+    // A short wait for the discovery server, as the worker does (workers/app/worker_service.cc).
+    Status st = Connect(/*discovery_timeout_s=*/2);
+    if (st.ok()) break;
+    BTRL_LOG(WARNING) << "learner " << options_.learner_id << ": re-creating the DDS participant failed: "
+                      << st.message() << "; retrying in 1 s";
+    dds_.reset();
+    for (int i = 0; i < 10 && !stop_.load(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    if (stop_.load()) return;
+  }
+  link_watch_.Relinked();
+  status_due_.store(true);
 }
 
 void LearnerService::Impl::Shutdown() {
@@ -228,7 +286,10 @@ void LearnerService::Impl::RejectReply(const msg::ActRequest& req, const std::st
   r.step(req.step());
   r.code(msg::REPLY_REJECTED);
   r.message(why.substr(0, 255));
-  reply_w_.Write(r);
+  {
+    std::shared_lock<std::shared_mutex> lock(dds_mu_, std::try_to_lock);
+    if (lock.owns_lock()) reply_w_.Write(r);  // else a relink is under way: the worker asks again
+  }
   Warn("rejected a request for run " + std::to_string(req.run_id()) + " from " + req.worker_id().to_string() + ": " + why);
 }
 
@@ -290,6 +351,8 @@ void LearnerService::Impl::OnPlacement(const msg::RunPlacement& p) {
   }
   if (p.drop()) {
     std::lock_guard<std::mutex> lock(route_mu_);
+    // A drop names the placement it ends (0: whichever): one that was re-placed here since stays.
+    if (p.run_epoch() != 0 && epochs_.contains(p.run_id()) && epochs_[p.run_id()] != p.run_epoch()) return;
     auto it = route_.find(p.run_id());
     if (it != route_.end()) {
       Work w;
@@ -300,7 +363,8 @@ void LearnerService::Impl::OnPlacement(const msg::RunPlacement& p) {
       epochs_.erase(p.run_id());
       trained_.erase(p.run_id());
     }
-    waiting_.erase(p.run_id());
+    auto waiting = waiting_.find(p.run_id());
+    if (waiting != waiting_.end() && (p.run_epoch() == 0 || waiting->second->epoch == p.run_epoch())) waiting_.erase(waiting);
     return;
   }
   config::SweepConfig cell;
@@ -460,6 +524,7 @@ void LearnerService::Impl::HandleRequest(Slot& slot, const msg::ActRequest& req)
     r.step(req.step());
     r.code(msg::REPLY_RETRY);
     r.message("run " + std::to_string(req.run_id()) + " is being restored");
+    std::shared_lock<std::shared_mutex> lock(dds_mu_);
     reply_w_.Write(r);
     return;
   }
@@ -495,7 +560,12 @@ void LearnerService::Impl::HandleRequest(Slot& slot, const msg::ActRequest& req)
   r.action(reply->action);
   r.env_steps(reply->env_steps);
   r.gradient_steps(reply->gradient_steps);
-  if (!reply_w_.Write(r) && (++reply_write_failures_ == 1 || reply_write_failures_ % 1000 == 0)) {
+  bool written;
+  {
+    std::shared_lock<std::shared_mutex> lock(dds_mu_);
+    written = reply_w_.Write(r);
+  }
+  if (!written && (++reply_write_failures_ == 1 || reply_write_failures_ % 1000 == 0)) {
     Warn("could not publish an action reply (" + std::to_string(reply_write_failures_) +
          " so far); the worker will ask again");
   }
@@ -539,6 +609,7 @@ void LearnerService::Impl::PublishCheckpoint(int64_t run_id, uint64_t epoch, con
     m.chunk(static_cast<uint32_t>(k));
     m.num_chunks(static_cast<uint32_t>(n));
     m.data().assign(all.begin() + ranges[k].first, all.begin() + ranges[k].second);
+    std::shared_lock<std::shared_mutex> lock(dds_mu_);
     if (!chunk_w_.Write(m)) Warn("could not publish checkpoint chunk " + std::to_string(k) + " of run " + std::to_string(run_id));
   }
 }
@@ -556,6 +627,7 @@ void LearnerService::Impl::PublishWeights(int64_t run_id, const rl::PolicySnapsh
   w.log_std_max(s.log_std_max);
   w.actor(s.actor);
   w.published_ns(service::WallNanos());
+  std::shared_lock<std::shared_mutex> lock(dds_mu_);
   weights_w_.Write(w);
 }
 
@@ -637,6 +709,7 @@ Status LearnerService::Impl::Run(const std::atomic<bool>* stop) {
   BTRL_LOG(INFO) << "learner " << options_.learner_id << ": " << options_.slots << " slots on DDS domain "
                  << options_.dds.domain_id;
   while (!stop_.load() && !(stop != nullptr && stop->load())) {
+    RelinkIfStale();
     status_due_.store(false);
     PublishStatus(service::MonotonicSeconds());
     for (int i = 0; i < 25 && !status_due_.load() && !stop_.load() && !(stop != nullptr && stop->load()); ++i) {

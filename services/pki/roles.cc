@@ -45,9 +45,11 @@ TopicGrants GrantsFor(Role role) {
                      {topics::kWorkerStatus, topics::kLearnerStatus, topics::kEpisodeSummary,
                       topics::kCheckpointUp, topics::kSweepRequest, topics::kSweepReply, topics::kSweepStatus}});
     case Role::kLearner:
-      // services/learner/learner_service.cc; transitions for workers acting on a weight snapshot.
+      // services/learner/learner_service.cc; transitions for workers acting on a weight snapshot;
+      // the sweep status tells a learner whether the scheduler hears it.
       return Sorted({{topics::kActReply, topics::kLearnerStatus, topics::kCheckpointUp, topics::kWeights},
-                     {topics::kActRequest, topics::kPlacement, topics::kCheckpointDown, topics::kTransitions}});
+                     {topics::kActRequest, topics::kPlacement, topics::kCheckpointDown, topics::kTransitions,
+                      topics::kSweepStatus}});
     case Role::kWorker:
       // workers/app/worker_service.cc. Not weights (no worker reads them at max_policy_lag 0) and
       // no control topic: a stolen worker identity can neither steal policies nor steer a sweep.

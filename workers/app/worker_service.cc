@@ -16,6 +16,7 @@
 #include "core/common/logging.h"
 #include "idl/dds/btrlPubSubTypes.h"
 #include "services/common/process.h"
+#include "services/common/stale_link.h"
 #include "services/common/topics.h"
 #include "services/train/run_options.h"
 #include "services/train/run_setup.h"
@@ -58,13 +59,6 @@ class WorkerService::Impl {
 
   Status Init();
   Status Run(const std::atomic<bool>* stop);
-  // Seconds the scheduler may report this worker silent while it publishes its status, or the
-  // scheduler's sweep status (every 0.5 s) may stop arriving after it did, before the worker
-  // decides its DDS link is stale and re-creates its participant.
-  static constexpr double kStaleLinkS = 3.0;
-  // Longer than the participant lease (5 s): a shorter outage heals by itself, and re-creating the
-  // participant then only slows the rejoin (a fresh discovery through the server).
-  static constexpr double kStatusGapS = 8.0;
   // Call's resend schedule for an unanswered action request (best-effort topics): first after
   // kFirstResendS, doubling up to every kMaxResendS. A lost request costs about kFirstResendS; a
   // request the learner holds (its episode's predecessor still running) is repeated a few times.
@@ -80,7 +74,7 @@ class WorkerService::Impl {
   void OnAssignment(const msg::EpisodeAssignment& a);
   void OnReply(const msg::ActReply& r);
   void OnSweepStatus(const msg::SweepStatus& s);
-  // Re-creates the participant when the scheduler has reported this worker silent for kStaleLinkS.
+  // Re-creates the participant when link_watch_ says the DDS link is stale.
   void RelinkIfStale();
   StatusOr<RunActors*> ActorsFor(const msg::EpisodeAssignment& a);
   void RunAssignment(const msg::EpisodeAssignment& a);
@@ -100,14 +94,7 @@ class WorkerService::Impl {
   const std::atomic<bool>* external_stop_ = nullptr;
   // Held by the status thread while it publishes and by RelinkIfStale while it swaps the participant.
   std::mutex dds_mu_;
-  // When the scheduler's sweep status first listed this worker as not alive (0: it does not).
-  std::atomic<double> reported_silent_since_{0};
-  // When a sweep status last arrived on the current participant (0: none yet).
-  std::atomic<double> last_sweep_status_{0};
-  // After a re-creation: when to try again if still no sweep status has arrived (0: don't), and
-  // the wait after that one (doubling, up to 64 s).
-  double relink_retry_at_ = 0;
-  double relink_backoff_ = 0;
+  service::StaleLinkWatch link_watch_;
   int relinks_ = 0;
 
   std::mutex mu_;
@@ -172,56 +159,24 @@ Status WorkerService::Impl::Connect(double discovery_timeout_s) {
 
 void WorkerService::Impl::OnSweepStatus(const msg::SweepStatus& s) {
   if (s.protocol() != msg::kProtocolVersion) return;
-  last_sweep_status_.store(service::MonotonicSeconds());
+  bool heard = true;  // a status that does not list this worker says nothing about it
   for (const msg::WorkerLoad& w : s.workers()) {
-    if (w.worker_id().to_string() != options_.worker_id) continue;
-    if (w.alive()) {
-      reported_silent_since_.store(0);
-    } else if (reported_silent_since_.load() == 0) {
-      reported_silent_since_.store(service::MonotonicSeconds());
-    }
+    if (w.worker_id().to_string() == options_.worker_id) heard = w.alive();
   }
+  link_watch_.Heard(service::MonotonicSeconds(), heard);
 }
 
-// Fast DDS 2.9 with a discovery server: after a network outage longer than the participant lease
-// (5 s) the server and the scheduler drop this worker, but this worker need not drop them (the
-// server's lease is longer), so it keeps its old matches, never announces its endpoints again,
-// and stays unheard, and deaf to the scheduler, for good (tests/multihost/netns_sweep.sh saw
-// this with 6-10 s outages; a fresh participant on the same host was discovered at once). The
-// signs, seen from the worker: the scheduler's sweep status, which arrived every 0.5 s, stops
-// (kStatusGapS); or it arrives but lists this worker as not alive for kStaleLinkS while the worker
-// publishes its status every 200 ms. Then the worker builds a new participant, discovered afresh.
+// The DDS link went stale (services/common/stale_link.h): a new participant, discovered afresh.
 // Only between episodes (an episode in flight fails on its action timeout first, and the
-// scheduler hands it out again). A participant made while the network is still down may not be
-// discovered when it returns (Fast DDS 2.9, as a client started before its server), so until a
-// sweep status arrives the worker re-creates it again after 8, 16, 32 and 64 s, then waits for
-// one. A false alarm (the last sweep ended, and its status with it) costs those re-creations.
+// scheduler hands it out again).
 void WorkerService::Impl::RelinkIfStale() {
-  const double now = service::MonotonicSeconds();
-  const double since = reported_silent_since_.load();
-  const double last = last_sweep_status_.load();
-  if (last != 0) relink_retry_at_ = 0;  // heard again
-  const bool unheard = since != 0 && now - since >= kStaleLinkS;
-  const bool deaf = last != 0 && now - last >= kStatusGapS;
-  const bool retry = relink_retry_at_ != 0 && now >= relink_retry_at_;
-  if (!unheard && !deaf && !retry) return;
-  if (retry) {
-    relink_backoff_ *= 2;
-    relink_retry_at_ = relink_backoff_ > 64 ? 0 : now + relink_backoff_;
-  } else {
-    relink_backoff_ = 8;
-    relink_retry_at_ = now + relink_backoff_;
-  }
-  BTRL_LOG(WARNING) << "worker " << options_.worker_id << ": "
-                    << (unheard  ? "the scheduler has reported this worker silent for " + std::to_string(now - since) +
-                                       " s while it published its status"
-                        : deaf ? "no sweep status from the scheduler for " + std::to_string(now - last) + " s"
-                               : "still no sweep status since the DDS participant was re-created")
+  const std::optional<std::string> why = link_watch_.Check(service::MonotonicSeconds());
+  if (!why.has_value()) return;
+  BTRL_LOG(WARNING) << "worker " << options_.worker_id << ": " << *why
                     << ": the DDS link looks stale (a network outage?); re-creating the DDS participant";
   std::lock_guard<std::mutex> dds_lock(dds_mu_);
   ++relinks_;
-  reported_silent_since_.store(0);
-  last_sweep_status_.store(0);
+  link_watch_.Relinked();
   dds_.reset();  // its listeners are gone before anything else is
   {
     // The scheduler took back this worker's leases when it called it silent.
@@ -241,8 +196,7 @@ void WorkerService::Impl::RelinkIfStale() {
     }
     if (Stopping()) return;
   }
-  reported_silent_since_.store(0);
-  last_sweep_status_.store(0);
+  link_watch_.Relinked();
 }
 
 void WorkerService::Impl::OnAssignment(const msg::EpisodeAssignment& a) {

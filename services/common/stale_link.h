@@ -1,0 +1,50 @@
+// StaleLinkWatch: when a process should re-create its DDS participant after a network outage.
+//
+// Fast DDS 2.9 with a discovery server: after an outage longer than the participant lease (5 s)
+// the server and the scheduler drop this process, but this process need not drop them (the
+// server's lease is longer), so it keeps its old matches, never announces its endpoints again,
+// and stays unheard, and deaf to the scheduler, for good (tests/multihost/netns_sweep.sh saw this
+// with 6-10 s outages; a fresh participant on the same host was discovered at once). The signs,
+// seen from the process, come from the scheduler's sweep status (every 0.5 s while a sweep runs):
+//   unheard  it arrives but says the scheduler does not hear this process (a worker listed not
+//            alive, a learner's slots missing) for kUnheardS while the process publishes its status;
+//   deaf     it stops arriving for kDeafS after it did.
+// Then the owner builds a new participant, which is discovered afresh. A participant made while
+// the network is still down may not be discovered when it returns (Fast DDS 2.9, as a client
+// started before its server), so until a sweep status arrives the watch asks again after 8, 16,
+// 32 and 64 s, then waits for one. A false alarm (the last sweep ended, and its status with it)
+// costs those re-creations.
+//
+// Pure (times are passed in); thread-safe: Heard() comes from a DDS listener thread, Check() and
+// Relinked() from the owner's loop.
+#pragma once
+
+#include <mutex>
+#include <optional>
+#include <string>
+
+namespace btrl::service {
+
+class StaleLinkWatch {
+ public:
+  static constexpr double kUnheardS = 3.0;
+  // Longer than the participant lease (5 s): a shorter outage heals by itself, and re-creating the
+  // participant then only slows the rejoin (a fresh discovery through the server).
+  static constexpr double kDeafS = 8.0;
+
+  // A sweep status arrived at `now`; `heard_here`: it shows the scheduler hears this process.
+  void Heard(double now, bool heard_here);
+  // Why the link looks stale at `now` (and the retry is armed), or nullopt: nothing to do.
+  std::optional<std::string> Check(double now);
+  // The participant was re-created: forget what the old one heard.
+  void Relinked();
+
+ private:
+  std::mutex mu_;
+  double unheard_since_ = 0;  // when a status first said this process is not heard (0: it does not)
+  double last_status_ = 0;    // when a status last arrived on the current participant (0: none yet)
+  double retry_at_ = 0;       // after a re-creation: when to try again if still no status (0: don't)
+  double backoff_ = 0;        // the wait after that one (doubling, up to 64 s)
+};
+
+}  // namespace btrl::service
