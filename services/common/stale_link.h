@@ -15,7 +15,7 @@
 // 32 and 64 s, then waits for one. A false alarm (the last sweep ended, and its status with it)
 // costs those re-creations.
 //
-// Pure (times are passed in); thread-safe: Heard() comes from a DDS listener thread, Check() and
+// Pure (times are passed in, seconds > 0 on a monotonic clock); thread-safe: Heard() comes from a DDS listener thread, Check() and
 // Relinked() from the owner's loop.
 #pragma once
 

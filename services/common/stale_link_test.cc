@@ -52,30 +52,30 @@ TEST(StaleLinkWatch, DeafAfterEightSecondsOfSilence) {
 
 TEST(StaleLinkWatch, RetriesAfterRelinkWithBackoffUntilHeard) {
   W w;
-  w.Heard(0, true);
-  ASSERT_TRUE(w.Check(8).has_value());  // deaf: relink
+  w.Heard(100, true);
+  ASSERT_TRUE(w.Check(108).has_value());  // deaf: relink
   w.Relinked();
   // No status since: again after 8, 16, 32, 64 s, then it waits.
-  EXPECT_FALSE(w.Check(15.9).has_value());
-  auto why = w.Check(16);
+  EXPECT_FALSE(w.Check(115.9).has_value());
+  auto why = w.Check(116);
   ASSERT_TRUE(why.has_value());
   EXPECT_NE(why->find("since the DDS participant was re-created"), std::string::npos) << *why;
-  EXPECT_FALSE(w.Check(31.9).has_value());
-  EXPECT_TRUE(w.Check(32).has_value());
-  EXPECT_FALSE(w.Check(63.9).has_value());
-  EXPECT_TRUE(w.Check(64).has_value());
-  EXPECT_TRUE(w.Check(128).has_value());
+  EXPECT_FALSE(w.Check(131.9).has_value());
+  EXPECT_TRUE(w.Check(132).has_value());
+  EXPECT_FALSE(w.Check(163.9).has_value());
+  EXPECT_TRUE(w.Check(164).has_value());
+  EXPECT_TRUE(w.Check(228).has_value());
   EXPECT_FALSE(w.Check(10000).has_value());  // backoff past 64 s: wait for a status
 }
 
 TEST(StaleLinkWatch, AStatusAfterRelinkStopsTheRetries) {
   W w;
-  w.Heard(0, true);
-  ASSERT_TRUE(w.Check(8).has_value());
+  w.Heard(100, true);
+  ASSERT_TRUE(w.Check(108).has_value());
   w.Relinked();
-  w.Heard(9, true);
-  EXPECT_FALSE(w.Check(16).has_value());
-  EXPECT_FALSE(w.Check(16.5).has_value());
+  w.Heard(109, true);
+  EXPECT_FALSE(w.Check(116).has_value());
+  EXPECT_FALSE(w.Check(116.5).has_value());
 }
 
 }  // namespace
