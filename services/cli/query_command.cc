@@ -172,7 +172,7 @@ int QueryCommand(const std::vector<std::string>& args) {
   f.String("db", &db, "the results database (read-only; never created)");
   f.Int64("sweep", &sweep, "only this sweep id");
   f.String("task", &task, "only this task (obstacle2d, obstacle2d-forbidden)");
-  f.String("method", &method, "only this method (bt-sac, bt-sac-episode, sac)");
+  f.String("method", &method, "only this method (bt-sac, bt-sac-episode, sac, bt-bo)");
   f.Int("contexts", &contexts, "only runs with this many training contexts");
   f.Int("K", &k, "only runs with this many parameterised actions");
   f.Int("seed", &seed, "only this seed index");

@@ -2,6 +2,7 @@
 //
 // stdout carries results only (text or JSON lines), so the same command and seed give
 // byte-identical output; progress, speed and wall time go to stderr.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -15,6 +16,7 @@
 #include "core/rl/sac_learner.h"
 #include "services/config/sweep_config.h"
 #include "services/runner/recorded_run.h"
+#include "services/train/bo_learner.h"
 #include "services/train/run_options.h"
 #include "services/train/trainer.h"
 #include "services/train/trainer_checkpoint.h"
@@ -168,6 +170,38 @@ StatusOr<std::vector<int64_t>> MatchingUnfinishedRuns(const std::string& db, con
   return out;
 }
 
+// bt-bo: per training context, what its optimiser found — the best theta (in task units, as the
+// tree's ports get it) and the best of its initial Latin-hypercube points, for comparison.
+void PrintBoContexts(const train::Trainer& t, const train::BoLearner& bo, bool jsonl) {
+  const bt::ParameterSpace& space = t.task().tree().parameter_space();
+  std::vector<const bt::ParamComponent*> components;
+  for (const bt::ParameterizedAction& an : space.actions()) {
+    for (const bt::ParamComponent& pc : an.components) components.push_back(&pc);
+  }
+  const std::vector<std::string> names = space.ComponentNames();
+  for (int i = 0; i < bo.num_contexts(); ++i) {
+    auto best = bo.optimiser(i).Best();
+    if (!best.ok()) continue;
+    const int initial = std::min<int>(bo.optimiser(i).options().initial_points, best->ys.size());
+    const double initial_best = *std::max_element(best->ys.begin(), best->ys.begin() + initial);
+    std::string theta;
+    for (size_t j = 0; j < best->best_x.size(); ++j) {
+      const double v = rollout::Unscale(static_cast<float>(best->best_x[j]), components[j]->lo, components[j]->hi);
+      theta += jsonl ? (j ? "," : "") + std::string("\"") + names[j] + "\":" + Num(v) : " " + names[j] + "=" + Num(v);
+    }
+    if (jsonl) {
+      std::printf("{\"type\":\"bo_context\",\"context\":%d,\"evaluations\":%zu,\"best_return\":%s,"
+                  "\"best_evaluation\":%d,\"best_initial_return\":%s,\"theta\":{%s}}\n",
+                  i, best->ys.size(), Num(best->best_y).c_str(), best->best_evaluation, Num(initial_best).c_str(),
+                  theta.c_str());
+    } else {
+      std::printf("bo_context context=%d evaluations=%zu best_return=%s best_evaluation=%d best_initial_return=%s%s\n",
+                  i, best->ys.size(), Num(best->best_y).c_str(), best->best_evaluation, Num(initial_best).c_str(),
+                  theta.c_str());
+    }
+  }
+}
+
 }  // namespace
 
 int TrainCommand(const std::vector<std::string>& args) {
@@ -180,12 +214,14 @@ int TrainCommand(const std::vector<std::string>& args) {
   Flags f("train");
   f.String("task", &o.task.name, "task: obstacle2d | obstacle2d-forbidden | pivoting-sim");
   f.String("training-set", &o.task.training_set,
-           "pivoting-sim: the named box set to train on (pi_i, pi_es, pi_el; default pi_i)");
-  f.String("method", &method, "bt-sac (step-based, the paper's) | bt-sac-episode | sac (flat)");
+           "pivoting-sim: the named box set to train on (pi_i, pi_es, pi_el; default pi_i); obstacle2d: "
+           "'validation' trains on the validation contexts (--contexts must equal --validation)");
+  f.String("method", &method, "bt-sac (step-based, the paper's) | bt-sac-episode | sac (flat) | bt-bo "
+           "(Bayesian optimisation per context)");
   f.Int("contexts", &o.num_contexts, "number of training contexts (Latin hypercube)");
   f.String("context-order", &context_order, "uniform (each episode draws its context) | cycle (in turn)");
   f.Int64("seed", &o.seed, "seed index; every random stream of the run derives from it");
-  f.Int("episodes", &o.episodes, "training episodes");
+  f.Int("episodes", &o.episodes, "training episodes (bt-bo: default 200 per context, a multiple of --contexts)");
   f.Int("K", &o.task.num_actions, "parameterized MoveRelative actions in the tree (3..6)");
   f.String("tree", &o.task.tree_file, "a BT.CPP v4 XML file to use instead of the built-in tree");
   f.Int("eval-every", &o.eval_every, "training episodes between learning-curve points (0: none)");
@@ -201,6 +237,7 @@ int TrainCommand(const std::vector<std::string>& args) {
   f.Int("max-policy-lag", &o.max_policy_lag,
         "transitions whose gradient steps may follow the next action (0: synchronous, as SB3)");
   f.Bool("one-hot-index", &o.one_hot_index, "bt-sac: observe the AN index one-hot instead of as a scalar");
+  f.Int("bo-initial-points", &o.bo_initial_points, "bt-bo: Latin-hypercube points per context before the first GP");
   f.String("format", &format, "stdout format: text | jsonl");
   f.String("out", &out_dir, "also write curve.csv and evaluation.csv into this directory");
   f.Int("progress-every", &progress, "episodes between progress lines on stderr (0: none)");
@@ -214,6 +251,12 @@ int TrainCommand(const std::vector<std::string>& args) {
     return Fail("train", "--format must be text or jsonl, got '" + format + "'", 2);
   }
   o.method = method;
+  if (auto m = rollout::FindMethod(method);
+      m.ok() && (*m)->learner_kind() == rollout::LearnerKind::kBayesianOptimisation) {
+    // BT-BO's own defaults: each context evaluated in turn, 200 evaluations per context.
+    if (!f.Given("context-order")) context_order = "cycle";
+    if (!f.Given("episodes")) o.episodes = train::TrainOptions::BoDefaultEpisodes(o.num_contexts);
+  }
   auto order = rollout::ParseContextOrder(context_order);
   if (!order.ok()) return Fail("train", "--context-order: " + order.status().message(), 2);
   o.context_order = *order;
@@ -313,11 +356,24 @@ int TrainCommand(const std::vector<std::string>& args) {
   if (!eval.ok()) return Fail("train", eval.status().message(), 1);
   const double train_secs = printer.Elapsed();
   printer.PrintEvaluation(t.task(), *eval);
+  if (const auto* bo = dynamic_cast<const train::BoLearner*>(&t.learner())) PrintBoContexts(t, *bo, jsonl);
   printer.PrintSummary(*eval, t.curve());
   std::fprintf(stderr, "trained %d episodes (%lld transitions, %lld gradient steps) in %.1f s: %.1f episodes/s\n",
                t.episodes_done() - first_episode, static_cast<long long>(t.env_steps()),
                static_cast<long long>(t.learner().gradient_steps()), train_secs,
                (t.episodes_done() - first_episode) / std::max(train_secs, 1e-9));
+  if (const auto* bo = dynamic_cast<const train::BoLearner*>(&t.learner()); bo != nullptr && bo->num_contexts() > 0) {
+    double fit = 0, acquisition = 0;
+    for (int i = 0; i < bo->num_contexts(); ++i) {
+      fit += bo->optimiser(i).stats().fit_seconds;
+      acquisition += bo->optimiser(i).stats().acquisition_seconds;
+    }
+    const int n = bo->num_contexts();
+    std::fprintf(stderr, "bt-bo: %d contexts, %d evaluations each: %.2f s per context wall, of which the optimiser "
+                 "%.2f s (GP fits %.2f s, expected improvement %.2f s)\n",
+                 n, (t.episodes_done() - first_episode) / n, train_secs / n, (fit + acquisition) / n, fit / n,
+                 acquisition / n);
+  }
   if (recorded) {
     std::fprintf(stderr, "storage: %d checkpoints + final evaluation in %.3f s = %.2f%% of the run's %.1f s\n",
                  recorded->checkpoints_written(), recorded->storage_seconds(),

@@ -3,6 +3,7 @@
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -14,7 +15,11 @@ namespace {
 
 constexpr const char* kTasks[] = {"obstacle2d", "obstacle2d-forbidden", "pivoting-sim", "pivoting-hw"};
 constexpr const char* kTrainingSets[] = {"pi_i", "pi_es", "pi_el"};
-constexpr const char* kMethods[] = {"bt-sac", "bt-sac-episode", "sac"};
+constexpr const char* kMethods[] = {"bt-sac", "bt-sac-episode", "sac", "bt-bo"};
+// The method whose runs have their own budget (bo.evaluations_per_context) and order (cycle).
+constexpr const char* kBoMethod = "bt-bo";
+// training_set for tasks that sample their contexts: train on the validation contexts.
+constexpr const char* kValidationSet = "validation";
 
 // Collects the first syntax error with its position.
 class FirstError : public google::protobuf::io::ErrorCollector {
@@ -104,6 +109,15 @@ Status ValidateSac(const SacConfig& s) {
   return Status::Ok();
 }
 
+// Whether every listed method is bt-bo: then the SAC-only fields have no run to apply to.
+bool OnlyBo(const SweepConfig& c) {
+  if (c.methods_size() == 0) return false;
+  for (const std::string& m : c.methods()) {
+    if (m != kBoMethod) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 StatusOr<SweepConfig> ParseSweepConfig(std::string_view text, std::string_view source) {
@@ -122,10 +136,12 @@ StatusOr<SweepConfig> ParseSweepConfig(std::string_view text, std::string_view s
 SweepConfig WithDefaults(SweepConfig c) {
   if (!c.has_num_seeds()) c.set_num_seeds(10);
   if (!c.has_base_seed()) c.set_base_seed(0);
-  if (!c.has_episodes()) c.set_episodes(2000);
+  // A bt-bo-only sweep has no SAC runs: its length is bo.evaluations_per_context and its runs cycle.
+  const bool only_bo = OnlyBo(c);
+  if (!c.has_episodes() && !only_bo) c.set_episodes(2000);
   if (c.num_actions_size() == 0) c.add_num_actions(3);
   if (!c.has_checkpoint_every()) c.set_checkpoint_every(100);
-  if (!c.has_context_order()) c.set_context_order("uniform");
+  if (!c.has_context_order()) c.set_context_order(only_bo ? "cycle" : "uniform");
   if (!c.has_max_policy_lag()) c.set_max_policy_lag(0);
   EvaluationConfig* e = c.mutable_evaluation();
   if (!e->has_eval_every()) e->set_eval_every(20);
@@ -143,6 +159,9 @@ SweepConfig WithDefaults(SweepConfig c) {
     s->add_hidden(256);
     s->add_hidden(256);
   }
+  BoConfig* b = c.mutable_bo();
+  if (!b->has_evaluations_per_context()) b->set_evaluations_per_context(200);
+  if (!b->has_initial_points()) b->set_initial_points(10);
   return c;
 }
 
@@ -154,12 +173,13 @@ Status ValidateSweepConfig(const SweepConfig& raw) {
   if (!OneOf(c.task(), kTasks)) return Bad("task", "'" + c.task() + "' is not a task; allowed: " + tasks);
   if (c.methods_size() == 0) return Bad("methods", "required: one or more of " + methods);
   std::set<std::string> seen;
-  bool flat_sac = false;
+  bool flat_sac = false, bo = false, sac_methods = false;
   for (int i = 0; i < c.methods_size(); ++i) {
     const std::string f = "methods[" + std::to_string(i) + "]";
     const std::string& m = c.methods(i);
     if (!OneOf(m, kMethods)) return Bad(f, "'" + m + "' is not a method; allowed: " + methods);
     if (!seen.insert(m).second) return Bad(f, "'" + m + "' is listed twice");
+    (m == kBoMethod ? bo : sac_methods) = true;
     if (m == "sac") {
       flat_sac = true;
       if (c.task() != "obstacle2d") {
@@ -171,7 +191,7 @@ Status ValidateSweepConfig(const SweepConfig& raw) {
   BTRL_RETURN_IF_ERROR(DistinctInts("num_contexts", c.num_contexts(), 1, 1000));
   BTRL_RETURN_IF_ERROR(IntIn("num_seeds", c.num_seeds(), 1, 1000));
   BTRL_RETURN_IF_ERROR(IntIn("base_seed", c.base_seed(), 0, int64_t{1} << 62));
-  BTRL_RETURN_IF_ERROR(IntIn("episodes", c.episodes(), 1, 10000000));
+  if (sac_methods) BTRL_RETURN_IF_ERROR(IntIn("episodes", c.episodes(), 1, 10000000));
   BTRL_RETURN_IF_ERROR(DistinctInts("num_actions", c.num_actions(), 3, 6));
   if (c.num_actions_size() > 1 && flat_sac) {
     return Bad("num_actions", "flat SAC (method 'sac') has no K: list a single value with it");
@@ -184,6 +204,23 @@ Status ValidateSweepConfig(const SweepConfig& raw) {
     return Bad("context_order", "'" + c.context_order() + "' is not an order; allowed: uniform, cycle");
   }
   BTRL_RETURN_IF_ERROR(IntIn("max_policy_lag", c.max_policy_lag(), 0, 1000));
+  BTRL_RETURN_IF_ERROR(IntIn("bo.evaluations_per_context", c.bo().evaluations_per_context(), 1, 1000000));
+  BTRL_RETURN_IF_ERROR(IntIn("bo.initial_points", c.bo().initial_points(), 2, 1000));
+  if (bo && !sac_methods) {
+    // Fields only the SAC methods read would be silently ignored: say so instead. (WithDefaults
+    // sets neither episodes nor an order other than cycle here, so a defaulted config passes.)
+    if (c.has_episodes()) {
+      return Bad("episodes", "bt-bo runs bo.evaluations_per_context episodes per training context (200 by "
+                             "default; episodes = that x num_contexts): set bo.evaluations_per_context instead");
+    }
+    if (c.context_order() != "cycle") {
+      return Bad("context_order", "'" + c.context_order() + "': bt-bo evaluates its training contexts in turn "
+                                  "(cycle); leave context_order out or set it to cycle");
+    }
+    if (c.max_policy_lag() != 0) {
+      return Bad("max_policy_lag", "bt-bo takes no gradient steps; leave max_policy_lag out or set it to 0");
+    }
+  }
   const bool pivoting = c.task() == "pivoting-sim" || c.task() == "pivoting-hw";
   if (pivoting) {
     if (c.has_training_set() && !OneOf(c.training_set(), kTrainingSets)) {
@@ -197,15 +234,40 @@ Status ValidateSweepConfig(const SweepConfig& raw) {
       return Bad("num_actions", c.task() + " has K = 3 parameterized motions: list [3] or leave it out");
     }
   } else if (c.has_training_set()) {
-    return Bad("training_set", c.task() + " samples its training contexts; it has no named training set");
+    if (c.training_set() != kValidationSet) {
+      return Bad("training_set", "'" + c.training_set() + "': " + c.task() +
+                                     " samples its training contexts; it has no named training set (only '" +
+                                     kValidationSet + "': train on the validation contexts)");
+    }
   }
   const EvaluationConfig& e = c.evaluation();
-  if (e.eval_every() < 0 || e.eval_every() > c.episodes()) {
+  BTRL_RETURN_IF_ERROR(IntIn("evaluation.num_validation", e.num_validation(), 1, 1000));
+  if (c.training_set() == kValidationSet &&
+      (c.num_contexts_size() != 1 || c.num_contexts(0) != e.num_validation())) {
+    return Bad("num_contexts", "training_set 'validation' trains on the " + std::to_string(e.num_validation()) +
+                                   " validation contexts (evaluation.num_validation): list [" +
+                                   std::to_string(e.num_validation()) + "]");
+  }
+  if (sac_methods && (e.eval_every() < 0 || e.eval_every() > c.episodes())) {
     return Bad("evaluation.eval_every", std::to_string(e.eval_every()) +
                                             " is out of range; allowed 0 (no learning curve) or 1.." +
                                             std::to_string(c.episodes()) + " (episodes)");
   }
-  BTRL_RETURN_IF_ERROR(IntIn("evaluation.num_validation", e.num_validation(), 1, 1000));
+  if (bo) {
+    const int smallest = *std::min_element(c.num_contexts().begin(), c.num_contexts().end());
+    const int64_t shortest = int64_t{c.bo().evaluations_per_context()} * smallest;
+    if (e.eval_every() < 0 || e.eval_every() > shortest) {
+      return Bad("evaluation.eval_every", std::to_string(e.eval_every()) +
+                                              " is out of range; allowed 0 (no learning curve) or 1.." +
+                                              std::to_string(shortest) +
+                                              " (the shortest bt-bo run: bo.evaluations_per_context x " +
+                                              std::to_string(smallest) + " contexts)");
+    }
+    if (int64_t{c.bo().evaluations_per_context()} *
+            *std::max_element(c.num_contexts().begin(), c.num_contexts().end()) > 10000000) {
+      return Bad("bo.evaluations_per_context", "times the largest num_contexts exceeds 10000000 episodes");
+    }
+  }
   return ValidateSac(c.sac());
 }
 

@@ -64,8 +64,8 @@ TEST(SweepConfigTest, EachBadFieldIsNamedWithWhatIsAllowed) {
       {"", "methods: \"bt-sac\" num_contexts: 5", "task: required; allowed: obstacle2d, obstacle2d-forbidden, pivoting-sim, pivoting-hw"},
       {"", "task: \"pivot\" methods: \"bt-sac\" num_contexts: 5",
        "task: 'pivot' is not a task; allowed: obstacle2d, obstacle2d-forbidden, pivoting-sim, pivoting-hw"},
-      {"", "task: \"obstacle2d\" num_contexts: 5", "methods: required: one or more of bt-sac, bt-sac-episode, sac"},
-      {"methods: \"ppo\"", nullptr, "methods[1]: 'ppo' is not a method; allowed: bt-sac, bt-sac-episode, sac"},
+      {"", "task: \"obstacle2d\" num_contexts: 5", "methods: required: one or more of bt-sac, bt-sac-episode, sac, bt-bo"},
+      {"methods: \"ppo\"", nullptr, "methods[1]: 'ppo' is not a method; allowed: bt-sac, bt-sac-episode, sac, bt-bo"},
       {"methods: \"bt-sac\"", nullptr, "methods[1]: 'bt-sac' is listed twice"},
       {"", "task: \"obstacle2d-forbidden\" methods: \"sac\" num_contexts: 5",
        "methods[0]: 'sac' (flat SAC) only runs on task obstacle2d, not obstacle2d-forbidden"},
@@ -101,6 +101,30 @@ TEST(SweepConfigTest, EachBadFieldIsNamedWithWhatIsAllowed) {
       {"sac { hidden: [256, 0] }", nullptr, "sac.hidden[1]: 0 is out of range; allowed 1..4096"},
       {"sac { reward_scale: 0 }", nullptr, "sac.reward_scale: 0 is out of range; allowed (0, inf)"},
       {"sac { reward_scale: -0.01 }", nullptr, "sac.reward_scale: -0.01 is out of range; allowed (0, inf)"},
+      // bt-bo: its own budget and order; the fields only SAC reads are refused when no SAC method runs.
+      {"bo { evaluations_per_context: 0 }", nullptr, "bo.evaluations_per_context: 0 is out of range; allowed 1..1000000"},
+      {"bo { initial_points: 1 }", nullptr, "bo.initial_points: 1 is out of range; allowed 2..1000"},
+      {"", "task: \"obstacle2d\" methods: \"bt-bo\" num_contexts: 5 episodes: 1000",
+       "episodes: bt-bo runs bo.evaluations_per_context episodes per training context (200 by default; episodes = "
+       "that x num_contexts): set bo.evaluations_per_context instead"},
+      {"", "task: \"obstacle2d\" methods: \"bt-bo\" num_contexts: 5 context_order: \"uniform\"",
+       "context_order: 'uniform': bt-bo evaluates its training contexts in turn (cycle); leave context_order out or "
+       "set it to cycle"},
+      {"", "task: \"obstacle2d\" methods: \"bt-bo\" num_contexts: 5 max_policy_lag: 1",
+       "max_policy_lag: bt-bo takes no gradient steps; leave max_policy_lag out or set it to 0"},
+      {"", "task: \"obstacle2d\" methods: \"bt-bo\" num_contexts: [2, 5] bo { evaluations_per_context: 30 } "
+           "evaluation { eval_every: 61 }",
+       "evaluation.eval_every: 61 is out of range; allowed 0 (no learning curve) or 1..60 (the shortest bt-bo run: "
+       "bo.evaluations_per_context x 2 contexts)"},
+      // Training on the validation set.
+      {"training_set: \"validation\"", nullptr,
+       "num_contexts: training_set 'validation' trains on the 20 validation contexts (evaluation.num_validation): "
+       "list [20]"},
+      {"", "task: \"obstacle2d\" methods: \"bt-sac\" num_contexts: 20 training_set: \"pi_i\"",
+       "training_set: 'pi_i': obstacle2d samples its training contexts; it has no named training set (only "
+       "'validation': train on the validation contexts)"},
+      {"", "task: \"pivoting-sim\" methods: \"bt-sac\" num_contexts: 4 training_set: \"validation\"",
+       "training_set: 'validation' is not a training set; allowed: pi_i, pi_es, pi_el"},
   };
   for (const BadCase& c : cases) {
     const std::string text = (c.base != nullptr ? std::string(c.base) : valid) + " " + c.extra;
@@ -133,6 +157,29 @@ TEST(SweepConfigTest, PivotingTasksTakeANamedTrainingSetOfFourBoxes) {
                                       "o.pbtxt");
   ASSERT_FALSE(obstacle.ok());
   EXPECT_NE(obstacle.status().message().find("no named training set"), std::string::npos) << obstacle.status();
+  auto validation = SweepConfigFromText("task: \"obstacle2d\" methods: [\"bt-sac\"] num_contexts: [20] training_set: \"validation\"",
+                                        "o.pbtxt");
+  EXPECT_TRUE(validation.ok()) << validation.status();
+}
+
+TEST(SweepConfigTest, BtBoGetsItsDocumentedDefaultsAndMixesWithTheSacMethods) {
+  auto loaded = SweepConfigFromText("task: \"obstacle2d\" methods: [\"bt-bo\"] num_contexts: [1, 5]", "bo.pbtxt");
+  ASSERT_TRUE(loaded.ok()) << loaded.status();
+  EXPECT_EQ(loaded->config.bo().evaluations_per_context(), 200);
+  EXPECT_EQ(loaded->config.bo().initial_points(), 10);
+  // With a SAC method beside it, episodes and context_order are the SAC runs'.
+  auto mixed = SweepConfigFromText(
+      "task: \"obstacle2d\" methods: [\"bt-sac\", \"bt-bo\"] num_contexts: [20] training_set: \"validation\" "
+      "episodes: 1000 context_order: \"uniform\" bo { evaluations_per_context: 50 initial_points: 5 }",
+      "mixed.pbtxt");
+  ASSERT_TRUE(mixed.ok()) << mixed.status();
+  EXPECT_EQ(mixed->config.training_set(), "validation");
+  EXPECT_EQ(mixed->config.bo().initial_points(), 5);
+  auto other_validation = SweepConfigFromText(
+      "task: \"obstacle2d\" methods: [\"sac\"] num_contexts: [8] training_set: \"validation\" "
+      "evaluation { num_validation: 8 }",
+      "v.pbtxt");
+  EXPECT_TRUE(other_validation.ok()) << other_validation.status();
 }
 
 TEST(SweepConfigTest, SyntaxErrorsGiveFileLineAndColumn) {

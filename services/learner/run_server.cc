@@ -12,8 +12,7 @@ StatusOr<std::unique_ptr<RunServer>> RunServer::Create(const train::TrainOptions
   s->options_ = options;
   s->checkpoint_every_ = checkpoint_every;
   BTRL_ASSIGN_OR_RETURN(s->setup_, train::BuildRunSetup(options));
-  BTRL_ASSIGN_OR_RETURN(train::RunLearnerOptions lo, train::LearnerOptionsFor(options, s->setup_));
-  s->learner_ = std::make_unique<train::RunLearner>(lo);
+  BTRL_ASSIGN_OR_RETURN(s->learner_, train::NewLearner(options, s->setup_));
   s->Freeze(0);
   return s;
 }
@@ -38,14 +37,11 @@ bool RunServer::IsEvalVersion(int64_t v) const {
 }
 
 void RunServer::Freeze(int64_t version) {
-  rl::PolicySnapshot snap = learner_->Snapshot(version);
-  auto p = std::make_unique<rl::SacPolicy>(snap.obs_dim, snap.action_dim, snap.hidden, snap.log_std_min,
-                                           snap.log_std_max);
-  Status s = p->Load(snap);
-  if (!s.ok()) return;  // a learner's own weights always load; a non-finite net fails on Act instead
-  snapshots_[version] = std::move(p);
+  auto p = learner_->Freeze(version);
+  if (!p.ok()) return;  // a learner's own weights always load; a non-finite net fails on Act instead
+  snapshots_[version] = std::move(*p);
   while (snapshots_.size() > static_cast<size_t>(kKeptSnapshots)) snapshots_.erase(snapshots_.begin());
-  weights_ = std::move(snap);
+  weights_ = learner_->Weights(version);
 }
 
 ActionReply RunServer::Reject(uint64_t* counter, std::string message) {
@@ -155,7 +151,7 @@ std::optional<ActionReply> RunServer::HandleTrain(const ActionRequest& r) {
     reply.action = ep.actions[r.step];
   } else if (r.step == static_cast<int>(ep.actions.size())) {
     reply.action.resize(setup_.action_dim);
-    Status s = learner_->Explore(ep.rng, r.obs, reply.action);
+    Status s = learner_->Explore(ep.episode, ep.rng, r.obs, reply.action);
     if (!s.ok()) return Reject(nullptr, s.message());
     ep.obs.push_back(r.obs);
     ep.actions.push_back(reply.action);
@@ -184,7 +180,7 @@ std::optional<ActionReply> RunServer::HandleEval(const ActionRequest& r) {
   }
   ActionReply reply;
   reply.action.resize(setup_.action_dim);
-  Status s = it->second->Act(r.obs, /*deterministic=*/true, nullptr, reply.action);
+  Status s = it->second->Act(r.obs, reply.action);
   if (!s.ok()) return Reject(nullptr, s.message());
   reply.env_steps = env_steps();
   reply.gradient_steps = gradient_steps();
@@ -198,7 +194,7 @@ void RunServer::AfterEpisode() {
     CheckpointOut c;
     c.episodes_done = v;
     c.learner_state = learner_->Capture().SerializeAsString();
-    const rl::ReplayBuffer& rb = learner_->table().buffer();
+    const rl::ReplayBuffer& rb = learner_->table().buffer();  // BT-BO: its evaluations
     c.replay_total_rows = rb.total_added();
     c.replay_first_row = std::max(replay_checkpointed_, rb.total_added() - rb.capacity());
     c.replay_rows = learner_->ReplayRows(c.replay_first_row, c.replay_total_rows);

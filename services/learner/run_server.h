@@ -1,5 +1,6 @@
-// RunServer: one run as the learner service hosts it — central inference over a RunLearner
-// (SEED RL's design): workers send the observation at each decision together with the transition
+// RunServer: one run as the learner service hosts it — central inference over the run's
+// train::Learner (SEED RL's design; SAC's RunLearner or BT-BO's BoLearner, chosen by the method,
+// services/train/learner.h): workers send the observation at each decision together with the transition
 // completed just before it; the server inserts the transition (taking its gradient steps), then
 // answers with the action. Requests are processed strictly in episode order, so an action is always
 // chosen with the weights after every earlier transition's update — max_policy_lag 0, exactly the
@@ -17,7 +18,9 @@
 // and stored once. Two, because the scheduler may lease episode e + 1 before e's summary is back
 // (scheduler/policy/run_progress.h): e + 1 can start here while e's worker is lost on the way to
 // the scheduler, and e is then re-run. Evaluation requests use a frozen policy per evaluation version
-// (training episodes done when it was frozen), kept for the last kKeptSnapshots versions.
+// (training episodes done when it was frozen; Learner::Freeze), kept for the last kKeptSnapshots
+// versions. A BT-BO run answers its single decision per episode with the context's suggestion and
+// learns when the end request brings the episode's transition; it publishes no network weights.
 //
 // A restarted episode: a hardware worker holds an episode's transitions back until it ends (an
 // aborted episode on a robot must leave nothing in the replay) and re-runs an aborted one from
@@ -36,8 +39,9 @@
 #include <vector>
 
 #include "core/common/status.h"
-#include "core/rl/sac_policy.h"
+#include "core/rl/policy_snapshot.h"
 #include "idl/checkpoint.pb.h"
+#include "services/train/learner.h"
 #include "services/train/run_learner.h"
 #include "services/train/run_setup.h"
 #include "services/train/trainer.h"
@@ -107,7 +111,7 @@ class RunServer {
   // step fails the run: every later request is rejected with the reason.
   void Settle();
 
-  // Events of the last Handle (each taken once).
+  // Events of the last Handle (each taken once). Weights only for learners with a network (SAC).
   std::optional<CheckpointOut> TakeCheckpoint();
   std::optional<rl::PolicySnapshot> TakeWeights();
 
@@ -140,11 +144,11 @@ class RunServer {
   train::TrainOptions options_;
   int checkpoint_every_ = 100;
   train::RunSetup setup_;
-  std::unique_ptr<train::RunLearner> learner_;
+  std::unique_ptr<train::Learner> learner_;
   int64_t episodes_done_ = 0;
   EpisodeCache current_;   // the newest training episode served
   EpisodeCache previous_;  // the one before it (ended)
-  std::map<int64_t, std::unique_ptr<rl::SacPolicy>> snapshots_;
+  std::map<int64_t, std::unique_ptr<train::FrozenPolicy>> snapshots_;
   int64_t replay_checkpointed_ = 0;  // replay rows already sent with a checkpoint
   std::optional<CheckpointOut> checkpoint_;
   std::optional<rl::PolicySnapshot> weights_;

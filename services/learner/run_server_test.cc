@@ -325,5 +325,51 @@ TEST(RunServerTest, BadRequestsAreRejectedCountedAndChangeNothing) {
   EXPECT_GE(s.counters().future, 2u);
 }
 
+TEST(RunServerTest, BtBoIsServedExactlyAsTheInProcessTrainerRunsIt) {
+  rl::ConfigureLearnerMath();
+  ExpectServedEqualsInProcess(train::testing::TinyBoOptions(/*evaluations_per_context=*/6, /*eval_every=*/6), "bt-bo");
+}
+
+TEST(RunServerTest, ABtBoRunResumesOnAnotherServerFromItsCheckpointExactly) {
+  rl::ConfigureLearnerMath();
+  const train::TrainOptions o = train::testing::TinyBoOptions(/*evaluations_per_context=*/7, /*eval_every=*/7);
+  const ServedRun straight = Serve(o);
+  auto first = RunServer::Create(o, /*checkpoint_every=*/8);
+  ASSERT_TRUE(first.ok());
+  std::optional<CheckpointOut> last;
+  std::string rows;  // the replay log: every checkpoint's new rows appended
+  {
+    LoopbackWorker w(first->get(), o);
+    const rollout::RunPlan& plan = w.setup().plan;
+    for (int64_t e = 0; e < 16; ++e) {
+      ASSERT_TRUE(w.Run(EpisodeMode::kTrain, e, plan.training[plan.ContextIndexForEpisode(e)]).ok());
+      EXPECT_FALSE((*first)->TakeWeights().has_value()) << "bt-bo has no network to publish";
+      if (auto c = (*first)->TakeCheckpoint()) {
+        EXPECT_EQ(c->replay_first_row, static_cast<int64_t>(rows.size()) / 53);  // 3 + 6 + 1 + 3 floats + 1 byte
+        rows += c->replay_rows;
+        last = std::move(c);
+      }
+    }
+  }
+  ASSERT_TRUE(last.has_value());
+  EXPECT_EQ(last->episodes_done, 16);
+  checkpoint::LearnerState state;
+  ASSERT_TRUE(state.ParseFromString(last->learner_state));
+  auto resumed = RunServer::Create(o, 8);
+  ASSERT_TRUE(resumed.ok());
+  ASSERT_TRUE((*resumed)->Restore(state, rows, 16).ok());
+  LoopbackWorker w(resumed->get(), o);
+  const rollout::RunPlan& plan = w.setup().plan;
+  for (int64_t e = 16; e < o.episodes; ++e) {
+    ASSERT_TRUE(w.Run(EpisodeMode::kTrain, e, plan.training[plan.ContextIndexForEpisode(e)]).ok());
+  }
+  for (size_t i = 0; i < plan.validation.size(); ++i) {
+    auto r = w.Run(EpisodeMode::kEvalValidation, o.episodes, plan.validation[i]);
+    ASSERT_TRUE(r.ok()) << r.status();
+    EXPECT_EQ(r->episode_return, straight.validation[i]) << i;
+  }
+  EXPECT_EQ((*resumed)->env_steps(), straight.env_steps);
+}
+
 }  // namespace
 }  // namespace btrl::learner

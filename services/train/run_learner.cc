@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/common/logging.h"
+#include "services/train/learner_state.h"
 
 namespace btrl::train {
 namespace {
@@ -21,20 +22,6 @@ Status LoadTensor(const std::string& bytes, at::Tensor& t, const char* what) {
   return Status::Ok();
 }
 
-void SaveRng(const Rng& r, checkpoint::RngState* out) {
-  out->set_seed(r.seed());
-  out->clear_words();
-  for (uint64_t w : r.Save()) out->add_words(w);
-}
-
-Status LoadRng(const checkpoint::RngState& s, Rng* r, const char* what) {
-  if (s.words_size() != 4) return DataLossError(std::string("checkpoint ") + what + " stream is malformed");
-  Rng::State st;
-  for (int i = 0; i < 4; ++i) st[i] = s.words(i);
-  r->Restore(s.seed(), st);
-  return Status::Ok();
-}
-
 void SaveAdam(rl::Adam& a, checkpoint::AdamState* out) {
   out->set_step(a.step_count());
   out->set_exp_avg(TensorBytes(a.exp_avg()));
@@ -49,6 +36,27 @@ Status LoadAdam(const checkpoint::AdamState& s, rl::Adam& a, const char* what) {
 }
 
 }  // namespace
+
+StatusOr<RunLearnerOptions> LearnerOptionsFor(const TrainOptions& o, const RunSetup& setup) {
+  RunLearnerOptions l;
+  l.sac.obs_dim = setup.obs_dim;
+  l.sac.action_dim = setup.action_dim;
+  l.sac.hidden = o.hidden;
+  l.sac.learning_rate = o.learning_rate;
+  l.sac.tau = o.tau;
+  l.sac.gamma = o.gamma;
+  l.sac.reward_scale = setup.reward_scale;
+  BTRL_RETURN_IF_ERROR(l.sac.Validate());
+  l.batch_size = o.batch_size;
+  l.buffer_size = o.buffer_size;
+  l.learning_starts = o.learning_starts;
+  l.gradient_steps = o.gradient_steps;
+  l.max_policy_lag = o.max_policy_lag;
+  l.init_seed = setup.plan.seeds.init;
+  l.replay_seed = setup.plan.seeds.replay;
+  l.update_seed = setup.plan.seeds.update;
+  return l;
+}
 
 RunLearner::RunLearner(const RunLearnerOptions& o)
     : options_(o),
@@ -126,6 +134,29 @@ rl::PolicySnapshot RunLearner::Snapshot(int64_t version) {
   return s;
 }
 
+namespace {
+
+class FrozenSacPolicy final : public FrozenPolicy {
+ public:
+  explicit FrozenSacPolicy(std::unique_ptr<rl::SacPolicy> policy) : policy_(std::move(policy)) {}
+  Status Act(std::span<const float> obs, std::span<float> action) override {
+    return policy_->Act(obs, /*deterministic=*/true, nullptr, action);
+  }
+
+ private:
+  std::unique_ptr<rl::SacPolicy> policy_;
+};
+
+}  // namespace
+
+StatusOr<std::unique_ptr<FrozenPolicy>> RunLearner::Freeze(int64_t version) {
+  const rl::PolicySnapshot snap = Snapshot(version);
+  auto p = std::make_unique<rl::SacPolicy>(snap.obs_dim, snap.action_dim, snap.hidden, snap.log_std_min,
+                                           snap.log_std_max);
+  BTRL_RETURN_IF_ERROR(p->Load(snap));
+  return std::unique_ptr<FrozenPolicy>(new FrozenSacPolicy(std::move(p)));
+}
+
 checkpoint::LearnerState RunLearner::Capture() const {
   checkpoint::LearnerState c;
   rl::SacLearner& l = const_cast<rl::SacLearner&>(learner_);
@@ -146,36 +177,16 @@ checkpoint::LearnerState RunLearner::Capture() const {
   s->set_num_updates(l.num_updates());
   SaveRng(replay_rng_, c.mutable_replay_rng());
   SaveRng(update_rng_, c.mutable_update_rng());
-  const rl::ReplayBuffer& rb = table_.buffer();
-  c.mutable_replay()->set_obs_dim(rb.obs_dim());
-  c.mutable_replay()->set_action_dim(rb.action_dim());
-  c.mutable_replay()->set_capacity(rb.capacity());
-  c.mutable_replay()->set_total_added(rb.total_added());
-  c.set_limiter_inserts(table_.limiter().inserts());
-  c.set_limiter_samples(table_.limiter().samples());
-  c.set_last_key_episode(table_.last_key().episode);
-  c.set_last_key_index(table_.last_key().index);
+  CaptureReplayTable(table_, &c);
   return c;
 }
 
 std::string RunLearner::ReplayRows(int64_t from, int64_t to) const {
-  const rl::ReplayBuffer& rb = table_.buffer();
-  const int64_t floats = rb.floats_per_row();
-  std::string out;
-  out.resize(static_cast<size_t>((to - from) * rb.bytes_per_transition()));
-  std::vector<float> row(floats);
-  char* p = out.data();
-  for (int64_t k = from; k < to; ++k) {
-    bool terminal = false;
-    rb.ReadRow(k, row.data(), &terminal);
-    std::memcpy(p, row.data(), floats * sizeof(float));
-    p[floats * sizeof(float)] = terminal ? 1 : 0;
-    p += rb.bytes_per_transition();
-  }
-  return out;
+  return SerializeReplayRows(table_.buffer(), from, to);
 }
 
 Status RunLearner::Restore(const checkpoint::LearnerState& c, std::string_view replay_rows) {
+  if (c.has_bo()) return DataLossError("the checkpoint is a BT-BO learner's; this run learns with SAC");
   rl::SacLearner& l = learner_;
   const checkpoint::SacState& s = c.sac();
   if (s.obs_dim() != l.options().obs_dim || s.action_dim() != l.options().action_dim) {
@@ -195,28 +206,7 @@ Status RunLearner::Restore(const checkpoint::LearnerState& c, std::string_view r
   BTRL_RETURN_IF_ERROR(LoadRng(c.replay_rng(), &replay_rng_, "replay"));
   BTRL_RETURN_IF_ERROR(LoadRng(c.update_rng(), &update_rng_, "update"));
 
-  rl::ReplayBuffer& rb = table_.buffer();
-  const checkpoint::ReplayState& r = c.replay();
-  if (r.obs_dim() != rb.obs_dim() || r.action_dim() != rb.action_dim() || r.capacity() != rb.capacity()) {
-    return DataLossError("checkpoint replay buffer shape does not match the run");
-  }
-  const int64_t total = r.total_added();
-  const int64_t first = std::max<int64_t>(0, total - rb.capacity());
-  const int64_t row_bytes = rb.bytes_per_transition();
-  if (static_cast<int64_t>(replay_rows.size()) != (total - first) * row_bytes) {
-    return DataLossError("replay log holds " + std::to_string(replay_rows.size() / row_bytes) +
-                         " rows, the checkpoint needs " + std::to_string(total - first));
-  }
-  rb.Clear();
-  std::vector<float> row(rb.floats_per_row());
-  for (int64_t k = first; k < total; ++k) {
-    const char* p = replay_rows.data() + (k - first) * row_bytes;
-    std::memcpy(row.data(), p, row.size() * sizeof(float));
-    rb.WriteRow(k, row.data(), p[row.size() * sizeof(float)] != 0);
-  }
-  rb.SetTotalAdded(total);
-  table_.limiter().Restore(c.limiter_inserts(), c.limiter_samples());
-  table_.set_last_key({c.last_key_episode(), c.last_key_index()});
+  BTRL_RETURN_IF_ERROR(RestoreReplayTable(c, replay_rows, &table_));
   learner_.SyncPolicy(&policy_);
   return Status::Ok();
 }

@@ -1,4 +1,5 @@
-// RunLearner: one run's learning side — its replay table (behind the SB3 rate limiter), its SAC
+// RunLearner: one run's SAC learning side (the Learner of bt-sac, bt-sac-episode and sac,
+// services/train/learner.h) — its replay table (behind the SB3 rate limiter), its SAC
 // learner and the policy it acts with — with no transport and no episode loop. The in-process
 // Trainer and the learner service both drive it the same way: for each transition, Insert (which
 // takes the gradient steps the rate limiter allows), and before each action, Explore/Greedy with
@@ -34,6 +35,7 @@
 #include "core/rl/sac_learner.h"
 #include "core/rl/sac_policy.h"
 #include "idl/checkpoint.pb.h"
+#include "services/train/learner.h"
 #include "workers/rollout/upper_level.h"
 
 namespace btrl::train {
@@ -50,43 +52,53 @@ struct RunLearnerOptions {
   uint64_t update_seed = 0;    // update noise
 };
 
-class RunLearner {
+// The learner options of a SAC run: RunSetup's dimensions and seeds with the SAC options.
+StatusOr<RunLearnerOptions> LearnerOptionsFor(const TrainOptions& options, const RunSetup& setup);
+
+class RunLearner final : public Learner {
  public:
   explicit RunLearner(const RunLearnerOptions& options);
 
   const RunLearnerOptions& options() const { return options_; }
-  int obs_dim() const { return options_.sac.obs_dim; }
-  int action_dim() const { return options_.sac.action_dim; }
+  int obs_dim() const override { return options_.sac.obs_dim; }
+  int action_dim() const override { return options_.sac.action_dim; }
 
   // Inserts transition t of training episode `episode` (key (episode, t.index)) and takes the
   // gradient steps due after it. A duplicate key is AlreadyExists and changes nothing; a wrongly
   // sized or non-finite transition is InvalidArgument and changes nothing; a failed gradient step
   // is Internal (the run cannot continue).
-  Status Insert(int64_t episode, const rollout::Transition& t);
+  Status Insert(int64_t episode, const rollout::Transition& t) override;
   // Takes the gradient steps owed beyond max_policy_lag - 1 transitions: after each action and at
   // the end of each episode (a no-op at lag 0). Internal when a gradient step fails.
-  Status Settle();
+  Status Settle() override;
 
   // A training action: uniform in [-1, 1] while fewer than learning_starts transitions are in, then
-  // a sample of the current policy; both draw from *episode_rng.
+  // a sample of the current policy; both draw from *episode_rng (the episode index is not used).
   Status Explore(Rng& episode_rng, std::span<const float> obs, std::span<float> action);
+  Status Explore(int64_t episode, Rng& episode_rng, std::span<const float> obs,
+                 std::span<float> action) override {
+    return Explore(episode_rng, obs, action);
+  }
   // The deterministic action of the current policy.
-  Status Greedy(std::span<const float> obs, std::span<float> action);
+  Status Greedy(std::span<const float> obs, std::span<float> action) override;
   // The current actor weights, labelled `version`.
   rl::PolicySnapshot Snapshot(int64_t version);
+  // A SacPolicy loaded with Snapshot(version).
+  StatusOr<std::unique_ptr<FrozenPolicy>> Freeze(int64_t version) override;
+  std::optional<rl::PolicySnapshot> Weights(int64_t version) override { return Snapshot(version); }
 
-  int64_t env_steps() const { return table_.limiter().inserts(); }
-  int64_t gradient_steps() const { return learner_.num_updates(); }
+  int64_t env_steps() const override { return table_.limiter().inserts(); }
+  int64_t gradient_steps() const override { return learner_.num_updates(); }
   int64_t duplicates() const { return table_.duplicates(); }
-  const rl::ReplayTable& table() const { return table_; }
+  const rl::ReplayTable& table() const override { return table_; }
 
   // Checkpoints: the learner's state without the replay rows (those go to the replay log).
-  checkpoint::LearnerState Capture() const;
+  checkpoint::LearnerState Capture() const override;
   // Rows [from, to) of the replay table, serialised for the replay log.
-  std::string ReplayRows(int64_t from, int64_t to) const;
-  int64_t replay_row_bytes() const { return table_.buffer().bytes_per_transition(); }
+  std::string ReplayRows(int64_t from, int64_t to) const override;
+  int64_t replay_row_bytes() const override { return table_.buffer().bytes_per_transition(); }
   // Restores a Capture() with the replay rows the checkpoint needs (its last `capacity` rows).
-  Status Restore(const checkpoint::LearnerState& state, std::string_view replay_rows);
+  Status Restore(const checkpoint::LearnerState& state, std::string_view replay_rows) override;
 
  private:
   const rl::SacPolicy& CurrentPolicy();

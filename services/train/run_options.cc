@@ -3,6 +3,14 @@
 #include "services/config/sweep_config.h"
 
 namespace btrl::train {
+namespace {
+
+bool LearnsByBo(const std::string& method) {
+  auto m = rollout::FindMethod(method);
+  return m.ok() && (*m)->learner_kind() == rollout::LearnerKind::kBayesianOptimisation;
+}
+
+}  // namespace
 
 StatusOr<TrainOptions> TrainOptionsFor(const config::SweepConfig& c,
                                               const config::RunSpec& spec) {
@@ -31,6 +39,13 @@ StatusOr<TrainOptions> TrainOptionsFor(const config::SweepConfig& c,
   o.max_policy_lag = c.max_policy_lag();
   o.hidden.assign(s.hidden().begin(), s.hidden().end());
   o.reward_scale = s.has_reward_scale() ? s.reward_scale() : 0.0;
+  if (LearnsByBo(o.method)) {
+    // BT-BO's own budget and order (idl/sweep_config.proto BoConfig); SAC's lag does not apply.
+    o.episodes = c.bo().evaluations_per_context() * o.num_contexts;
+    o.context_order = rollout::ContextOrder::kCycle;
+    o.max_policy_lag = 0;
+    o.bo_initial_points = c.bo().initial_points();
+  }
   BTRL_RETURN_IF_ERROR(o.Validate());
   return o;
 }
@@ -54,7 +69,13 @@ config::SweepConfig SweepConfigFor(const TrainOptions& o, int checkpoint_every) 
   c.add_num_contexts(o.num_contexts);
   c.set_num_seeds(1);
   c.set_base_seed(o.seed);
-  c.set_episodes(o.episodes);
+  if (LearnsByBo(o.method)) {
+    // A bt-bo cell states its length per context; `episodes` is for the SAC methods.
+    c.mutable_bo()->set_evaluations_per_context(o.num_contexts > 0 ? o.episodes / o.num_contexts : 0);
+    c.mutable_bo()->set_initial_points(o.bo_initial_points);
+  } else {
+    c.set_episodes(o.episodes);
+  }
   c.add_num_actions(o.task.num_actions);
   c.set_tree_file(o.task.tree_file);
   if (!o.task.training_set.empty()) c.set_training_set(o.task.training_set);  // unset keeps older fingerprints
@@ -82,6 +103,8 @@ std::string OptionsFingerprint(const TrainOptions& o) {
   config::SweepConfig c = SweepConfigFor(o, 0);
   c.clear_name();
   c.clear_episodes();
+  c.mutable_bo()->clear_evaluations_per_context();  // bt-bo's length
+  if (c.bo().ByteSizeLong() == 0) c.clear_bo();
   c.clear_checkpoint_every();
   std::string text = config::ToText(c);
   for (char& ch : text) {

@@ -1,61 +1,41 @@
 #include "services/train/trainer.h"
 
-
 namespace btrl::train {
 
-StatusOr<RunLearnerOptions> LearnerOptionsFor(const TrainOptions& o, const RunSetup& setup) {
-  RunLearnerOptions l;
-  l.sac.obs_dim = setup.obs_dim;
-  l.sac.action_dim = setup.action_dim;
-  l.sac.hidden = o.hidden;
-  l.sac.learning_rate = o.learning_rate;
-  l.sac.tau = o.tau;
-  l.sac.gamma = o.gamma;
-  l.sac.reward_scale = setup.reward_scale;
-  BTRL_RETURN_IF_ERROR(l.sac.Validate());
-  l.batch_size = o.batch_size;
-  l.buffer_size = o.buffer_size;
-  l.learning_starts = o.learning_starts;
-  l.gradient_steps = o.gradient_steps;
-  l.max_policy_lag = o.max_policy_lag;
-  l.init_seed = setup.plan.seeds.init;
-  l.replay_seed = setup.plan.seeds.replay;
-  l.update_seed = setup.plan.seeds.update;
-  return l;
-}
-
-// The training-time policy: warm-up random, then stochastic SAC, noise from the episode's stream.
+// The training-time policy: the learner's Explore (SAC: warm-up random, then stochastic, noise from
+// the episode's stream; BT-BO: the episode's context's suggestion).
 class Trainer::ExplorePolicy final : public rollout::Policy {
  public:
-  ExplorePolicy(RunLearner* l, Rng rng) : l_(l), rng_(rng) {}
+  ExplorePolicy(Learner* l, int64_t episode, Rng rng) : l_(l), episode_(episode), rng_(rng) {}
   Status Act(std::span<const float> obs, std::span<float> action) override {
-    BTRL_RETURN_IF_ERROR(l_->Explore(rng_, obs, action));
+    BTRL_RETURN_IF_ERROR(l_->Explore(episode_, rng_, obs, action));
     return l_->Settle();  // max_policy_lag > 0: the owed steps follow the action
   }
 
  private:
-  RunLearner* l_;
+  Learner* l_;
+  int64_t episode_;
   Rng rng_;
 };
 
 class Trainer::GreedyPolicy final : public rollout::Policy {
  public:
-  explicit GreedyPolicy(RunLearner* l) : l_(l) {}
+  explicit GreedyPolicy(Learner* l) : l_(l) {}
   Status Act(std::span<const float> obs, std::span<float> action) override {
     return l_->Greedy(obs, action);
   }
 
  private:
-  RunLearner* l_;
+  Learner* l_;
 };
 
 class Trainer::LearnerSink final : public rollout::TransitionSink {
  public:
-  LearnerSink(RunLearner* l, int64_t episode) : l_(l), episode_(episode) {}
+  LearnerSink(Learner* l, int64_t episode) : l_(l), episode_(episode) {}
   Status Accept(const rollout::Transition& t) override { return l_->Insert(episode_, t); }
 
  private:
-  RunLearner* l_;
+  Learner* l_;
   int64_t episode_;
 };
 
@@ -65,10 +45,9 @@ StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const TrainOptions& options) 
   std::unique_ptr<Trainer> t(new Trainer());
   t->options_ = options;
   BTRL_ASSIGN_OR_RETURN(t->run_, BuildRunSetup(options));
-  BTRL_ASSIGN_OR_RETURN(RunLearnerOptions learner, LearnerOptionsFor(options, t->run_));
+  BTRL_ASSIGN_OR_RETURN(t->learner_, NewLearner(options, t->run_));
   BTRL_ASSIGN_OR_RETURN(t->actor_,
                         t->run_.method->NewActor(*t->run_.task, {.one_hot_index = options.one_hot_index}));
-  t->learner_ = std::make_unique<RunLearner>(learner);
   return t;
 }
 
@@ -88,7 +67,7 @@ Status Trainer::TrainEpisode(TrainerObserver* observer) {
   EpisodeRecord rec;
   rec.episode = episodes_done_;
   rec.context_index = run_.plan.ContextIndexForEpisode(episode);
-  ExplorePolicy policy(learner_.get(), run_.plan.ExploreStream(episode));
+  ExplorePolicy policy(learner_.get(), episode, run_.plan.ExploreStream(episode));
   LearnerSink sink(learner_.get(), episode);
   auto r = actor_->Run(run_.plan.training[rec.context_index], policy, &sink);
   if (!r.ok()) return r.status().WithContext("training episode " + std::to_string(episode));

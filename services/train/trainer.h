@@ -1,9 +1,10 @@
 // Trainer: one run — one (task, method, training-set size, seed) cell of a sweep — in one process,
 // wired from the same components the distributed service runs in separate processes (Acme's
 // pattern): an actor (the method's EpisodeActor over the task's world) whose transitions go to the
-// run's RunLearner (replay table + rate limiter + SAC), and an evaluator running the
-// deterministic policy on the training contexts every eval_every episodes (the learning curve) and
-// on the validation contexts at the end (SPEC.md §2, §3).
+// run's Learner (services/train/learner.h: SAC's RunLearner — replay table + rate limiter + SAC —
+// or BT-BO's BoLearner), and an evaluator running the deterministic policy on the training
+// contexts every eval_every episodes (the learning curve) and on the validation contexts at the
+// end (SPEC.md §2, §3).
 //
 // The order of calls is SB3's: act, step the world, insert the transition and take its gradient
 // step, act again — so an action always uses the weights after every earlier transition's update.
@@ -23,6 +24,7 @@
 #include "core/common/status.h"
 #include "core/tasks/context.h"
 #include "core/tasks/outcome.h"
+#include "services/train/learner.h"
 #include "services/train/learning_curve.h"
 #include "services/train/run_learner.h"
 #include "services/train/run_setup.h"
@@ -54,9 +56,6 @@ class TrainerObserver {
   virtual void OnCurvePoint(const CurvePoint& p) {}
 };
 
-// The learner options of a run: RunSetup's dimensions and seeds with the SAC options.
-StatusOr<RunLearnerOptions> LearnerOptionsFor(const TrainOptions& options, const RunSetup& setup);
-
 class Trainer {
  public:
   static StatusOr<std::unique_ptr<Trainer>> Create(const TrainOptions& options);
@@ -84,8 +83,8 @@ class Trainer {
   const std::vector<CurvePoint>& curve() const { return curve_; }
 
   // State for checkpoints (trainer_checkpoint.h).
-  RunLearner& learner() { return *learner_; }
-  const RunLearner& learner() const { return *learner_; }
+  Learner& learner() { return *learner_; }
+  const Learner& learner() const { return *learner_; }
   void RestoreProgress(int episodes_done, std::vector<CurvePoint> curve);
 
  private:
@@ -98,7 +97,7 @@ class Trainer {
   TrainOptions options_;
   RunSetup run_;
   std::unique_ptr<rollout::EpisodeActor> actor_;
-  std::unique_ptr<RunLearner> learner_;
+  std::unique_ptr<Learner> learner_;
   int episodes_done_ = 0;
   std::vector<CurvePoint> curve_;
 };

@@ -117,6 +117,15 @@ class BtSacMethod final : public Method {
   }
 };
 
+// One decision per episode: pi(c) -> theta (SPEC.md §2.3).
+StatusOr<std::unique_ptr<EpisodeActor>> NewEpisodeBasedActor(const Task& task) {
+  auto world = task.NewWorld();
+  auto source = std::make_unique<EpisodeBasedSource>(task.tree().parameter_space(),
+                                                     task.observed_context_space().size());
+  return std::unique_ptr<EpisodeActor>(
+      new BtActor<EpisodeBasedSource>(task, std::move(world), std::move(source)));
+}
+
 class BtSacEpisodeMethod final : public Method {
  public:
   std::string_view name() const override { return "bt-sac-episode"; }
@@ -124,11 +133,21 @@ class BtSacEpisodeMethod final : public Method {
   StatusOr<std::unique_ptr<EpisodeActor>> NewActor(const Task& task,
                                                     const MethodOptions&) const override {
     BTRL_RETURN_IF_ERROR(Supports(task));
-    auto world = task.NewWorld();
-    auto source = std::make_unique<EpisodeBasedSource>(task.tree().parameter_space(),
-                                                       task.observed_context_space().size());
-    return std::unique_ptr<EpisodeActor>(
-        new BtActor<EpisodeBasedSource>(task, std::move(world), std::move(source)));
+    return NewEpisodeBasedActor(task);
+  }
+};
+
+// BT-BO runs the episode-based actor, so a worker serves it unchanged; its learner optimises theta
+// per context instead of training a network.
+class BtBoMethod final : public Method {
+ public:
+  std::string_view name() const override { return "bt-bo"; }
+  LearnerKind learner_kind() const override { return LearnerKind::kBayesianOptimisation; }
+  Status Supports(const Task& task) const override { return NeedsParameters(task, name()); }
+  StatusOr<std::unique_ptr<EpisodeActor>> NewActor(const Task& task,
+                                                    const MethodOptions&) const override {
+    BTRL_RETURN_IF_ERROR(Supports(task));
+    return NewEpisodeBasedActor(task);
   }
 };
 
@@ -152,7 +171,8 @@ const std::vector<const Method*>& Methods() {
   static const BtSacMethod bt_sac;
   static const BtSacEpisodeMethod bt_sac_episode;
   static const FlatSacMethod sac;
-  static const std::vector<const Method*> all{&bt_sac, &bt_sac_episode, &sac};
+  static const BtBoMethod bt_bo;
+  static const std::vector<const Method*> all{&bt_sac, &bt_sac_episode, &sac, &bt_bo};
   return all;
 }
 

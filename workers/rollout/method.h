@@ -7,6 +7,11 @@
 //   bt-sac-episode  the episode-based baseline pi(c) -> theta: one action, one transition per
 //                   episode (EpisodeBasedSource)
 //   sac             flat SAC on the task's FlatEnv: one action per motion step
+//   bt-bo           BT-BO (SPEC.md §3): Bayesian optimisation of theta per context; its episodes
+//                   run exactly as bt-sac-episode's (one decision pi(c) -> theta, one transition
+//                   whose reward is the episode return), only the learner differs
+//
+// Which learner trains a method's policy is the method's LearnerKind; services/train builds it.
 //
 // An EpisodeActor is a method bound to a task, owning one world; it runs one episode at a time.
 // Thread safety: Method objects are immutable singletons; an EpisodeActor is for one thread.
@@ -38,6 +43,12 @@ struct EpisodeResult {
   std::string reason;         // why it failed, if the world says (EpisodeWorld::outcome_reason)
 };
 
+// What learns a method's policy from its transitions (services/train/learner.h builds it).
+enum class LearnerKind {
+  kSac,                    // Soft Actor-Critic from a replay buffer (services/train/run_learner.h)
+  kBayesianOptimisation,   // a Bayesian optimiser per training context (services/train/bo_learner.h)
+};
+
 class EpisodeActor {
  public:
   virtual ~EpisodeActor() = default;
@@ -55,6 +66,7 @@ class Method {
  public:
   virtual ~Method() = default;
   virtual std::string_view name() const = 0;
+  virtual LearnerKind learner_kind() const { return LearnerKind::kSac; }
   // Whether this method can run on `task` (a flat env exists; the tree has parameters), naming
   // what is missing.
   virtual Status Supports(const Task& task) const = 0;
