@@ -18,8 +18,7 @@ constexpr const char* kTrainingSets[] = {"pi_i", "pi_es", "pi_el"};
 constexpr const char* kMethods[] = {"bt-sac", "bt-sac-episode", "sac", "bt-bo"};
 // The method whose runs have their own budget (bo.evaluations_per_context) and order (cycle).
 constexpr const char* kBoMethod = "bt-bo";
-// training_set for tasks that sample their contexts: train on the validation contexts.
-constexpr const char* kValidationSet = "validation";
+constexpr const char* kValidationSet = kValidationTrainingSet;
 
 // Collects the first syntax error with its position.
 class FirstError : public google::protobuf::io::ErrorCollector {

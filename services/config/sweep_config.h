@@ -18,6 +18,9 @@
 
 namespace btrl::config {
 
+// training_set of a task that samples its contexts (obstacle2d): train on the validation contexts.
+inline constexpr const char* kValidationTrainingSet = "validation";
+
 // A config read from text: validated, with defaults applied, and the text it came from.
 struct LoadedSweepConfig {
   SweepConfig config;  // every optional field set (sac.reward_scale only if the user set it)

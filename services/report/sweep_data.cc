@@ -128,7 +128,7 @@ StatusOr<SweepData> LoadSweep(storage::ResultReader& reader, int64_t sweep) {
       BTRL_ASSIGN_OR_RETURN(std::vector<config::RunSpec> specs, config::ExpandRuns(loaded->config));
       // A sweep with training_set "validation" trains every run on the validation contexts; its
       // runs are recognised by their context sets below, so its expected cells say so too.
-      const bool on_validation = loaded->config.training_set() == "validation";
+      const bool on_validation = loaded->config.training_set() == config::kValidationTrainingSet;
       for (const config::RunSpec& s : specs) {
         CellKey k{s.task, s.method, s.num_contexts, s.num_actions, on_validation};
         if (std::find(data.expected_cells.begin(), data.expected_cells.end(), k) == data.expected_cells.end()) {

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/common/status.h"
+#include "services/config/sweep_config.h"
 #include "workers/rollout/method.h"
 #include "workers/rollout/run_plan.h"
 #include "workers/rollout/task.h"
@@ -26,7 +27,7 @@ namespace btrl::train {
 using rollout::kValidationSeed;
 
 // TaskOptions::training_set value: train on the validation contexts.
-inline constexpr const char* kValidationTrainingSet = "validation";
+using config::kValidationTrainingSet;
 // BT-BO's default budget (SPEC.md §3): evaluations per training context.
 inline constexpr int kBoEvaluationsPerContext = 200;
 
