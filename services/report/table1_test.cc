@@ -9,6 +9,7 @@
 #include "services/report/sweep_data.h"
 #include "services/report/testing/report_fixture.h"
 #include "storage/result_reader.h"
+#include "storage/result_store.h"
 #include "storage/testing/temp_dir.h"
 
 namespace btrl::report {
@@ -126,6 +127,40 @@ TEST_F(Table1Test, MeansAndStdsAgreeWithTheValidationAggregatesView) {
     }
   }
   EXPECT_EQ(compared, 5);  // bt-sac and sac at n = 1, 5, and bt-sac on the validation set
+}
+
+TEST(Table1ValidationSweepTest, ASweepTrainedOnTheValidationSetExpectsValidationRows) {
+  // training_set "validation": every cell of the sweep is a "trained on the validation set" row,
+  // expected before any of its runs exists, and a run whose context sets match lands in it.
+  storage::testing::TempDir dir;
+  int64_t sweep = 0;
+  {
+    auto store = storage::ResultStore::Open(dir.File("v.db"));
+    ASSERT_TRUE(store.ok()) << store.status();
+    auto id = (*store)->CreateSweep("table1-validation",
+                                    "task: \"obstacle2d\" methods: [\"bt-sac\", \"sac\", \"bt-bo\"] "
+                                    "num_contexts: [20] training_set: \"validation\" num_seeds: 2");
+    ASSERT_TRUE(id.ok()) << id.status();
+    sweep = *id;
+    auto run = (*store)->FindOrCreateRun({sweep, "obstacle2d", "bt-bo", 20, 3, 0, 0, "{}"});
+    ASSERT_TRUE(run.ok()) << run.status();
+    const std::vector<tasks::Context> contexts(20, tasks::Context{0.2, 0.1, 0.4});
+    ASSERT_TRUE((*store)->SetContexts(*run, storage::ContextSetKind::kTraining, contexts).ok());
+    ASSERT_TRUE((*store)->SetContexts(*run, storage::ContextSetKind::kValidation, contexts).ok());
+  }
+  auto reader = storage::ResultReader::Open(dir.File("v.db"));
+  ASSERT_TRUE(reader.ok()) << reader.status();
+  auto d = LoadSweep(**reader, sweep);
+  ASSERT_TRUE(d.ok()) << d.status();
+  ASSERT_EQ(d->expected_cells.size(), 3u);
+  for (const CellKey& c : d->expected_cells) EXPECT_TRUE(c.on_validation) << c.method;
+  ASSERT_EQ(d->runs.size(), 1u);
+  EXPECT_TRUE(d->runs[0].cell.on_validation);
+  EXPECT_EQ(d->Cells().size(), 3u) << "the run is one of the expected cells, not a fourth";
+  const Table1 t = BuildTable1(*d);
+  ASSERT_EQ(t.rows.size(), 1u);
+  EXPECT_TRUE(t.rows[0].on_validation);
+  EXPECT_EQ(t.methods, (std::vector<std::string>{"bt-sac", "sac", "bt-bo"}));
 }
 
 TEST(FormatStatTest, RoundsLikeThePaperAndNeverPrintsMinusZero) {
