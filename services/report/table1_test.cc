@@ -144,7 +144,7 @@ TEST(Table1ValidationSweepTest, ASweepTrainedOnTheValidationSetExpectsValidation
     sweep = *id;
     auto run = (*store)->FindOrCreateRun({sweep, "obstacle2d", "bt-bo", 20, 3, 0, 0, "{}"});
     ASSERT_TRUE(run.ok()) << run.status();
-    const std::vector<tasks::Context> contexts(20, tasks::Context{0.2, 0.1, 0.4});
+    const std::vector<std::vector<double>> contexts(20, std::vector<double>{0.2, 0.1, 0.4});
     ASSERT_TRUE((*store)->SetContexts(*run, storage::ContextSetKind::kTraining, contexts).ok());
     ASSERT_TRUE((*store)->SetContexts(*run, storage::ContextSetKind::kValidation, contexts).ok());
   }
