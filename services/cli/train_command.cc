@@ -272,8 +272,11 @@ int TrainCommand(const std::vector<std::string>& args) {
     return Fail("train", "--resume, --run and --checkpoint-every need --db", 2);
   }
   if (run_id != 0 && !resume) return Fail("train", "--run needs --resume", 2);
-  if (!db.empty() && !o.task.training_set.empty()) {
-    return Fail("train", "--training-set is not recorded in a results database yet; run without --db", 2);
+  // A validation-trained run is told apart in the database by its context sets (training =
+  // validation); the named pivoting sets are not yet.
+  if (!db.empty() && !o.task.training_set.empty() && o.task.training_set != train::kValidationTrainingSet) {
+    return Fail("train", "--training-set " + o.task.training_set +
+                             " is not recorded in a results database yet; run without --db", 2);
   }
   if (checkpoint_every < 1) return Fail("train", "--checkpoint-every must be >= 1", 2);
 
