@@ -62,7 +62,9 @@ struct BoLearnerOptions {
 };
 
 // The options of a bt-bo run: the parameter space's components, the options' initial points and
-// evaluations per context, the plan, the task's observed-context space and SeedPlan::init.
+// evaluations per context, the plan, the task's observed-context space and SeedPlan::init. The
+// table's capacity is the options' buffer_size, the capacity the scheduler and RecordedRun record
+// for every run's replay log.
 StatusOr<BoLearnerOptions> BoLearnerOptionsFor(const TrainOptions& options, const RunSetup& setup);
 
 // What a greedy BT-BO action needs: per training context its key observation and best action.
