@@ -152,6 +152,8 @@ class SchedulerService::Impl {
   // how far its learner says it is (a disagreement between the two shows there).
   void CheckStalls(double now);
   static constexpr double kStallS = 10.0;
+  // A live worker whose status does not show the lease it was sent this long ago never got it.
+  static constexpr double kLeaseUnseenS = 3.0;
   void LoseLearner(const std::string& id, const std::string& why);
   void Unplace(RunState& r, bool rewind = true);
   void Place(double now);
@@ -427,6 +429,19 @@ void SchedulerService::Impl::Handle(const msg::WorkerStatus& s) {
   }
   w.last_seen = now;
   w.alive = true;
+  if (w.lease != 0 && s.lease_id() != w.lease) {
+    // Not running the lease it was sent kLeaseUnseenS ago: lost on the way (sent while the
+    // worker's DDS link was stale, or while it re-created its participant). Without this the
+    // lease, and the run's training behind it, waited for good (the netns test saw 150 s).
+    auto l = leases_.find(w.lease);
+    if (l != leases_.end() && now - l->second.sent > kLeaseUnseenS) {
+      BTRL_LOG(WARNING) << "scheduler: worker " << s.worker_id().to_string() << " is not running lease " << w.lease
+                        << " (run " << l->second.run << ", " << (l->second.item.kind == WorkKind::kTrain ? "training" : "evaluation")
+                        << " episode " << l->second.item.episode << ") " << static_cast<int>(now - l->second.sent)
+                        << " s after it was sent; it goes out again";
+      CancelLease(w.lease, true);
+    }
+  }
   w.episodes_done = s.episodes_done();
   w.busy = s.busy_fraction();
   w.hardware = s.hardware();

@@ -18,6 +18,11 @@ std::optional<std::string> StaleLinkWatch::Check(double now) {
   const bool unheard = unheard_since_ != 0 && now - unheard_since_ >= kUnheardS;
   const bool deaf = last_status_ != 0 && now - last_status_ >= kDeafS;
   const bool retry = retry_at_ != 0 && now >= retry_at_;
+  if (!suspect_.empty()) {
+    std::string why = std::move(suspect_);
+    suspect_.clear();
+    return why;
+  }
   if (!unheard && !deaf && !retry) return std::nullopt;
   if (retry) {
     backoff_ *= 2;
@@ -32,6 +37,11 @@ std::optional<std::string> StaleLinkWatch::Check(double now) {
   }
   if (deaf) return "no sweep status from the scheduler for " + std::to_string(now - last_status_) + " s";
   return "still no sweep status since the DDS participant was re-created";
+}
+
+void StaleLinkWatch::Suspect(std::string why) {
+  std::lock_guard<std::mutex> lock(mu_);
+  suspect_ = std::move(why);
 }
 
 void StaleLinkWatch::Relinked() {

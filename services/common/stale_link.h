@@ -22,6 +22,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <utility>
 
 namespace btrl::service {
 
@@ -36,6 +37,8 @@ class StaleLinkWatch {
   void Heard(double now, bool heard_here);
   // Why the link looks stale at `now` (and the retry is armed), or nullopt: nothing to do.
   std::optional<std::string> Check(double now);
+  // The owner saw a sign of its own (e.g. requests a peer never answers): the next Check() says so.
+  void Suspect(std::string why);
   // The participant was re-created: forget what the old one heard.
   void Relinked();
 
@@ -45,6 +48,7 @@ class StaleLinkWatch {
   double last_status_ = 0;    // when a status last arrived on the current participant (0: none yet)
   double retry_at_ = 0;       // after a re-creation: when to try again if still no status (0: don't)
   double backoff_ = 0;        // the wait after that one (doubling, up to 64 s)
+  std::string suspect_;       // Suspect()'s reason, until Check() reports it
 };
 
 }  // namespace btrl::service

@@ -78,5 +78,17 @@ TEST(StaleLinkWatch, AStatusAfterRelinkStopsTheRetries) {
   EXPECT_FALSE(w.Check(116.5).has_value());
 }
 
+TEST(StaleLinkWatch, SuspectIsReportedOnce) {
+  W w;
+  w.Heard(100, true);
+  w.Suspect("2 action requests in a row got no reply");
+  auto why = w.Check(100.1);
+  ASSERT_TRUE(why.has_value());
+  EXPECT_EQ(*why, "2 action requests in a row got no reply");
+  w.Relinked();
+  w.Heard(100.5, true);
+  EXPECT_FALSE(w.Check(100.6).has_value());
+}
+
 }  // namespace
 }  // namespace btrl::service

@@ -28,7 +28,7 @@ TINY=(--contexts 3 --episodes 60 --validation 4 --hidden 32,32 --batch-size 32 -
       --progress-every 0)
 
 # Determinism: the same command and seed twice -> byte-identical curve and evaluation output.
-for method in bt-sac sac bt-sac-episode; do
+for method in bt-sac sac bt-sac-episode bt-bo; do
   "$BTRL" train --method "$method" "${TINY[@]}" --format jsonl --out "$T/a_$method" >"$T/a.jsonl" 2>/dev/null
   "$BTRL" train --method "$method" "${TINY[@]}" --format jsonl --out "$T/b_$method" >"$T/b.jsonl" 2>/dev/null
   if cmp -s "$T/a.jsonl" "$T/b.jsonl" && cmp -s "$T/a_$method/curve.csv" "$T/b_$method/curve.csv" &&

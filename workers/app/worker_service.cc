@@ -96,6 +96,12 @@ class WorkerService::Impl {
   std::mutex dds_mu_;
   service::StaleLinkWatch link_watch_;
   int relinks_ = 0;
+  // Action requests in a row that were sent but never answered within the action timeout. The
+  // scheduler may hear this worker while a learner does not (after an outage, Fast DDS 2.9's
+  // discovery can leave the learner without this worker's endpoints: the netns test saw one
+  // worker fail the same episode 5 times, the run failing, while the other worker was served).
+  int unanswered_calls_ = 0;
+  static constexpr int kUnansweredRelink = 2;
 
   std::mutex mu_;
   std::condition_variable cv_;
@@ -170,6 +176,10 @@ void WorkerService::Impl::OnSweepStatus(const msg::SweepStatus& s) {
 // Only between episodes (an episode in flight fails on its action timeout first, and the
 // scheduler hands it out again).
 void WorkerService::Impl::RelinkIfStale() {
+  if (unanswered_calls_ >= kUnansweredRelink) {
+    link_watch_.Suspect(std::to_string(unanswered_calls_) + " action requests in a row got no reply from the learner");
+    unanswered_calls_ = 0;
+  }
   const std::optional<std::string> why = link_watch_.Check(service::MonotonicSeconds());
   if (!why.has_value()) return;
   BTRL_LOG(WARNING) << "worker " << options_.worker_id << ": " << *why
@@ -177,12 +187,10 @@ void WorkerService::Impl::RelinkIfStale() {
   std::lock_guard<std::mutex> dds_lock(dds_mu_);
   ++relinks_;
   link_watch_.Relinked();
+  // Queued leases stay: the scheduler may still count on them (it hears this worker, or the sign
+  // was its own), and a lease it took back only costs an episode whose summary it refuses. (Clearing
+  // them lost leases the scheduler held for good: the netns test stalled with both workers idle.)
   dds_.reset();  // its listeners are gone before anything else is
-  {
-    // The scheduler took back this worker's leases when it called it silent.
-    std::lock_guard<std::mutex> lock(mu_);
-    queue_.clear();
-  }
   for (;;) {
     // A short wait for the discovery server: a client made while the network is down is not seen
     // to connect once it returns (Fast DDS 2.9), so a fresh attempt every few seconds rejoins sooner.
@@ -252,6 +260,7 @@ StatusOr<msg::ActReply> WorkerService::Impl::Call(msg::ActRequest req) {
       reply_.reset();
       const double now = service::MonotonicSeconds();
       if (now > deadline) {
+        if (sent > 0) ++unanswered_calls_;
         return UnavailableError("no reply from the learner of run " + std::to_string(req.run_id()) + " within " +
                                 std::to_string(options_.action_timeout_s) + " s (" +
                                 (sent == 0 ? "no learner reader matched" : "request sent " + std::to_string(sent) + " times") +
@@ -272,6 +281,7 @@ StatusOr<msg::ActReply> WorkerService::Impl::Call(msg::ActRequest req) {
     msg::ActReply r = *reply_;
     reply_.reset();
     lock.unlock();
+    unanswered_calls_ = 0;
     if (r.code() == msg::REPLY_OK) return r;
     if (r.code() == msg::REPLY_REJECTED) return FailedPreconditionError("the learner refused: " + r.message().to_string());
     std::this_thread::sleep_for(std::chrono::milliseconds(20));  // REPLY_RETRY
