@@ -121,8 +121,9 @@ for _ in $(seq 1 300); do  # the scheduler is up once the sweep is in the databa
   sleep 0.2
 done
 # The same request with the job's operator identity is answered (reachable); without a
-# certificate it is not.
-"$BTRL" sweep resume 1 --domain "$D" --timeout 20 --dds-security "$W/pki" \
+# certificate it is not. 45 s: under the full suite at -j2 (netns and service tests beside the
+# job) the secure handshake once took longer than 20 s; alone it answers in about a second.
+"$BTRL" sweep resume 1 --domain "$D" --timeout 45 --dds-security "$W/pki" \
   --dds-identity operator >"$W/operator.out" 2>"$W/operator.err"
 rc_op=$?
 "$BTRL" sweep resume 1 --domain "$D" --timeout 3 >"$W/intruder.out" 2>"$W/intruder.err"
