@@ -710,6 +710,7 @@ Status LearnerService::Impl::Run(const std::atomic<bool>* stop) {
                  << options_.dds.domain_id;
   while (!stop_.load() && !(stop != nullptr && stop->load())) {
     RelinkIfStale();
+    if (dds_ == nullptr) break;  // stopped while re-creating it
     status_due_.store(false);
     PublishStatus(service::MonotonicSeconds());
     for (int i = 0; i < 25 && !status_due_.load() && !stop_.load() && !(stop != nullptr && stop->load()); ++i) {
