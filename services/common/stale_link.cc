@@ -1,5 +1,10 @@
 #include "services/common/stale_link.h"
 
+#include <chrono>
+#include <thread>
+
+#include "core/common/logging.h"
+
 namespace btrl::service {
 
 void StaleLinkWatch::Heard(double now, bool heard_here) {
@@ -48,6 +53,23 @@ void StaleLinkWatch::Relinked() {
   std::lock_guard<std::mutex> lock(mu_);
   unheard_since_ = 0;
   last_status_ = 0;
+}
+
+bool Reconnect(const std::string& who, const std::function<Status()>& connect, const std::function<bool()>& stopping) {
+  for (;;) {
+    Status st = connect();
+    if (st.ok()) return true;
+    BTRL_LOG(WARNING) << who << ": re-creating the DDS participant failed: " << st.message() << "; retrying in 1 s";
+    for (int i = 0; i < 10 && !stopping(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    if (stopping()) return false;
+  }
+}
+
+void WarnIfUnwatched(const std::string& who, const Status& watch, bool first) {
+  if (watch.ok() || !first) return;
+  BTRL_LOG(WARNING) << who << ": cannot read the sweep status (" << watch.message()
+                    << "); a stale DDS link after a network outage will not be noticed (re-issue the identity "
+                       "with `btrl pki issue`)";
 }
 
 }  // namespace btrl::service

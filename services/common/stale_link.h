@@ -19,10 +19,13 @@
 // Relinked() from the owner's loop.
 #pragma once
 
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <string>
 #include <utility>
+
+#include "core/common/status.h"
 
 namespace btrl::service {
 
@@ -50,5 +53,15 @@ class StaleLinkWatch {
   double backoff_ = 0;        // the wait after that one (doubling, up to 64 s)
   std::string suspect_;       // Suspect()'s reason, until Check() reports it
 };
+
+// Re-creates a participant after StaleLinkWatch said so: `connect` (with a short discovery wait:
+// a client made while the network is down is not seen to connect once it returns, Fast DDS 2.9, so
+// a fresh attempt every second rejoins sooner) until it succeeds or `stopping`; `who` names the
+// process in the log. False: stopped before a participant was made.
+bool Reconnect(const std::string& who, const std::function<Status()>& connect, const std::function<bool()>& stopping);
+
+// Logs, once per process, that the sweep status cannot be read (`watch`: creating its reader), so
+// a stale link will not be noticed: an identity issued before the role was granted the topic.
+void WarnIfUnwatched(const std::string& who, const Status& watch, bool first);
 
 }  // namespace btrl::service

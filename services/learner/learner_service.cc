@@ -220,11 +220,7 @@ Status LearnerService::Impl::Connect(double discovery_timeout_s) {
   // issued before learners were granted the sweep status may not read it.
   Status watch = dds_->MakeReader<msg::SweepStatusPubSubType>(
       topics::kSweepStatus, "status", [this](const msg::SweepStatus& s, const auto&) { OnSweepStatus(s); });
-  if (!watch.ok() && relinks_ == 0) {
-    BTRL_LOG(WARNING) << "learner " << options_.learner_id << ": cannot read the sweep status (" << watch.message()
-                      << "); a stale DDS link after a network outage will not be noticed (re-issue the identity "
-                         "with `btrl pki issue`)";
-  }
+  service::WarnIfUnwatched("learner " + options_.learner_id, watch, relinks_ == 0);
   return Status::Ok();
 }
 
@@ -244,16 +240,12 @@ void LearnerService::Impl::RelinkIfStale() {
   ++relinks_;
   link_watch_.Relinked();
   dds_.reset();  // its listeners are gone before anything else is
-  for (;;) {
-    // A short wait for the discovery server, as the worker does (workers/app/worker_service.cc).
+  const bool connected = service::Reconnect("learner " + options_.learner_id, [this] {
     Status st = Connect(/*discovery_timeout_s=*/2);
-    if (st.ok()) break;
-    BTRL_LOG(WARNING) << "learner " << options_.learner_id << ": re-creating the DDS participant failed: "
-                      << st.message() << "; retrying in 1 s";
-    dds_.reset();
-    for (int i = 0; i < 10 && !stop_.load(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    if (stop_.load()) return;
-  }
+    if (!st.ok()) dds_.reset();
+    return st;
+  }, [this] { return stop_.load(); });
+  if (!connected) return;
   link_watch_.Relinked();
   status_due_.store(true);
 }

@@ -155,11 +155,7 @@ Status WorkerService::Impl::Connect(double discovery_timeout_s) {
   // issued before workers were granted the sweep status may not read it.
   Status watch = dds_->MakeReader<msg::SweepStatusPubSubType>(
       topics::kSweepStatus, "status", [this](const msg::SweepStatus& s, const auto&) { OnSweepStatus(s); });
-  if (!watch.ok() && relinks_ == 0) {
-    BTRL_LOG(WARNING) << "worker " << options_.worker_id << ": cannot read the sweep status (" << watch.message()
-                      << "); a stale DDS link after a network outage will not be noticed (re-issue the identity "
-                         "with `btrl pki issue`)";
-  }
+  service::WarnIfUnwatched("worker " + options_.worker_id, watch, relinks_ == 0);
   return Status::Ok();
 }
 
@@ -191,19 +187,12 @@ void WorkerService::Impl::RelinkIfStale() {
   // was its own), and a lease it took back only costs an episode whose summary it refuses. (Clearing
   // them lost leases the scheduler held for good: the netns test stalled with both workers idle.)
   dds_.reset();  // its listeners are gone before anything else is
-  for (;;) {
-    // A short wait for the discovery server: a client made while the network is down is not seen
-    // to connect once it returns (Fast DDS 2.9), so a fresh attempt every few seconds rejoins sooner.
+  const bool connected = service::Reconnect("worker " + options_.worker_id, [this] {
     Status st = Connect(/*discovery_timeout_s=*/2);
-    if (st.ok()) break;
-    BTRL_LOG(WARNING) << "worker " << options_.worker_id << ": re-creating the DDS participant failed: "
-                      << st.message() << "; retrying in 1 s";
-    dds_.reset();
-    for (int i = 0; i < 10 && !Stopping(); ++i) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
-    if (Stopping()) return;
-  }
+    if (!st.ok()) dds_.reset();
+    return st;
+  }, [this] { return Stopping(); });
+  if (!connected) return;
   link_watch_.Relinked();
 }
 
