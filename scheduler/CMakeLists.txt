@@ -9,7 +9,7 @@ btrl_test(NAME scheduler_placement_test SOURCES policy/slot_pool_test.cc policy/
 
 # scheduler/records: the rows a sweep starts with (the scheduler's and `btrl train --db`'s).
 add_library(btrl_sweep_records records/sweep_records.cc)
-target_link_libraries(btrl_sweep_records PUBLIC btrl_storage btrl_config btrl_rollout btrl_common)
+target_link_libraries(btrl_sweep_records PUBLIC btrl_storage btrl_config btrl_rollout btrl_common PRIVATE btrl_build_info)
 
 add_library(btrl_scheduler app/scheduler_service.cc)
 target_link_libraries(btrl_scheduler PUBLIC btrl_scheduler_policy btrl_sweep_records btrl_run_setup btrl_storage

@@ -1,7 +1,9 @@
 // `btrl report --sweep ID --db FILE --out DIR`: the paper's Table 1, Fig. 4a/4b and an index.html
-// for one sweep (services/report/report.h). A thin adapter: flags in, WriteReport, a summary out.
+// for one sweep, or several of one task as one table (services/report/report.h). A thin adapter: flags in, WriteReport, a summary out.
 // The database is opened read-only, so a report can be taken while the sweep still runs.
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 
 #include "services/cli/commands.h"
 #include "services/cli/flags.h"
@@ -11,11 +13,13 @@ namespace btrl::cli {
 
 int ReportCommand(const std::vector<std::string>& args) {
   std::string db = "btrl.db", out, gnuplot = "gnuplot";
-  int64_t sweep = 0;
+  std::string sweeps;
   bool no_figures = false;
   Flags f("report");
   f.String("db", &db, "the results database (read-only; never created)");
-  f.Int64("sweep", &sweep, "the sweep id (btrl query sweeps lists them); required");
+  f.String("sweep", &sweeps,
+           "the sweep id (btrl query sweeps lists them), or ids A,B,... of one task reported as one table "
+           "(Table 1's columns run as separate sweeps); required");
   f.String("out", &out, "the report directory (created; its report files are replaced); required");
   f.String("gnuplot", &gnuplot, "the gnuplot program that draws the figures");
   f.Bool("no-figures", &no_figures, "write the figure data and scripts but do not run gnuplot");
@@ -26,7 +30,17 @@ int ReportCommand(const std::vector<std::string>& args) {
 
   report::ReportOptions o;
   o.db_path = db;
-  o.sweep = sweep;
+  for (size_t start = 0; start <= sweeps.size();) {
+    const size_t comma = std::min(sweeps.find(',', start), sweeps.size());
+    const std::string id = sweeps.substr(start, comma - start);
+    char* end = nullptr;
+    const long long value = std::strtoll(id.c_str(), &end, 10);
+    if (id.empty() || *end != '\0' || value <= 0) {
+      return Fail("report", "--sweep: '" + id + "' is not a sweep id (want ID or ID,ID,...)", 2);
+    }
+    o.sweeps.push_back(value);
+    start = comma + 1;
+  }
   o.out_dir = out;
   o.gnuplot = no_figures ? "" : gnuplot;
   auto summary = report::WriteReport(o);

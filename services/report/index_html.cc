@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
+#include <set>
 
 namespace btrl::report {
 namespace {
@@ -115,12 +117,30 @@ std::string MetaRow(const std::string& key, const std::string& value_html) {
   return "<tr><th>" + HtmlEscape(key) + "</th><td>" + value_html + "</td></tr>\n";
 }
 
+std::string CommitsHtml(const SweepData& d) {
+  std::set<std::string> commits;
+  for (const SweepPart& p : d.sweeps) commits.insert(p.commit);
+  if (commits.size() == 1 && !commits.begin()->empty()) return "<code>" + HtmlEscape(*commits.begin()) + "</code>";
+  if (commits.size() == 1) {
+    return "unknown (not recorded: schema version 1 has no commit column and the config text has no "
+           "&quot;# commit:&quot; line)";
+  }
+  std::string s;
+  for (const SweepPart& p : d.sweeps) {
+    s += (s.empty() ? "" : "; ") + std::string("sweep ") + std::to_string(p.sweep.id) + ": " +
+         (p.commit.empty() ? std::string("unknown") : "<code>" + HtmlEscape(p.commit) + "</code>");
+  }
+  return s;
+}
+
 std::string SeedsSummary(const SweepData& d) {
   std::map<int, int64_t> seeds;  // seed index -> seed
   for (const RunData& r : d.runs) seeds.emplace(r.info.record.seed_index, r.info.record.seed);
   std::string s;
-  if (d.config) {
-    s += std::to_string(d.config->num_seeds()) + " per cell (base seed " + std::to_string(d.config->base_seed()) + "); ";
+  for (const SweepPart& p : d.sweeps) {
+    if (!p.config) continue;
+    if (d.sweeps.size() > 1) s += "sweep " + std::to_string(p.sweep.id) + ": ";
+    s += std::to_string(p.config->num_seeds()) + " per cell (base seed " + std::to_string(p.config->base_seed()) + "); ";
   }
   s += "stored seed index \u2192 seed: ";
   bool first = true;
@@ -134,13 +154,27 @@ std::string SeedsSummary(const SweepData& d) {
 
 std::string WallTimeSummary(const SweepData& d) {
   std::string s;
-  const auto created = ParseUtcTime(d.sweep.created_at), finished = ParseUtcTime(d.sweep.finished_at);
-  if (created && finished && *finished >= *created) {
-    s = "sweep " + DurationText(*finished - *created) + " (created " + d.sweep.created_at + ", finished " +
-        d.sweep.finished_at + ")";
-  } else {
-    s = "sweep not finished (created " + d.sweep.created_at + ")";
+  std::optional<double> first_created, last_finished;
+  bool all_finished = true;
+  for (const SweepPart& p : d.sweeps) {
+    const auto created = ParseUtcTime(p.sweep.created_at), finished = ParseUtcTime(p.sweep.finished_at);
+    if (!s.empty()) s += "; ";
+    if (d.sweeps.size() > 1) s += "sweep " + std::to_string(p.sweep.id) + " ";
+    if (created && finished && *finished >= *created) {
+      s += DurationText(*finished - *created) + " (created " + p.sweep.created_at + ", finished " +
+           p.sweep.finished_at + ")";
+      if (!first_created || *created < *first_created) first_created = created;
+      if (!last_finished || *finished > *last_finished) last_finished = finished;
+    } else {
+      s += "not finished (created " + p.sweep.created_at + ")";
+      all_finished = false;
+    }
   }
+  if (d.sweeps.size() > 1 && all_finished && first_created && last_finished) {
+    s += "; together " + DurationText(*last_finished - *first_created) +
+         " from the first creation to the last finish";
+  }
+  if (d.sweeps.size() == 1) s = "sweep " + s;
   double sum = 0;
   int counted = 0;
   for (const RunData& r : d.runs) {
@@ -161,8 +195,15 @@ std::string StatusCounts(const SweepData& d) {
   for (const char* st : {"finished", "failed", "running", "pending"}) {
     if (counts[st]) s += ", " + std::to_string(counts[st]) + " " + st;
   }
-  if (d.config) {
-    s += "; the config expands to " + std::to_string(d.expected_cells.size() * d.num_seeds) + " runs";
+  int expected = 0;
+  bool all_configs = true;
+  for (const SweepPart& p : d.sweeps) {
+    expected += p.expected_runs;
+    all_configs &= p.config.has_value();
+  }
+  if (all_configs && !d.sweeps.empty()) {
+    s += std::string(d.sweeps.size() > 1 ? "; the configs expand to " : "; the config expands to") +
+         std::to_string(expected) + " runs";
   }
   return HtmlEscape(s);
 }
@@ -203,16 +244,14 @@ std::string DurationText(double seconds) {
 
 std::string RenderIndexHtml(const IndexPage& p) {
   const SweepData& d = *p.data;
-  const std::string title = "btrl report: sweep " + std::to_string(d.sweep.id) + " (" + d.sweep.name + ")";
+  const std::string title = "btrl report: " + SweepsText(d);
   std::string s = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" +
                   HtmlEscape(title) + "</title>\n<style>" + kStyle + "</style>\n</head>\n<body>\n";
   s += "<h1>" + HtmlEscape(title) + "</h1>\n";
   s += "<table class=\"meta\" id=\"meta\">\n";
   s += MetaRow("Task", HtmlEscape(p.table->task.empty() ? "(no runs)" : p.table->task));
   s += MetaRow("Database", HtmlEscape(p.db_path));
-  s += MetaRow("Commit", d.commit.empty() ? "unknown (not recorded: schema version 1 has no commit column and the "
-                                            "config text has no &quot;# commit:&quot; line)"
-                                          : "<code>" + HtmlEscape(d.commit) + "</code>");
+  s += MetaRow("Commit", CommitsHtml(d));
   s += MetaRow("Runs", StatusCounts(d));
   s += MetaRow("Seeds", SeedsSummary(d));
   s += MetaRow("Wall time", WallTimeSummary(d));
@@ -256,9 +295,14 @@ std::string RenderIndexHtml(const IndexPage& p) {
     s += ConvergenceHtml(*p.convergence);
   }
   s += "<h2>Runs</h2>\n" + RunsHtml(d);
-  s += "<h2>Config</h2>\n";
-  if (!d.config_problem.empty()) s += "<p>Not a valid sweep config: " + HtmlEscape(d.config_problem) + "</p>\n";
-  s += "<pre id=\"config\">" + HtmlEscape(d.sweep.config_text) + "</pre>\n";
+  s += d.sweeps.size() > 1 ? "<h2>Configs</h2>\n" : "<h2>Config</h2>\n";
+  for (size_t i = 0; i < d.sweeps.size(); ++i) {
+    const SweepPart& p = d.sweeps[i];
+    if (d.sweeps.size() > 1) s += "<h3>" + HtmlEscape(SweepText(p)) + "</h3>\n";
+    if (!p.config_problem.empty()) s += "<p>Not a valid sweep config: " + HtmlEscape(p.config_problem) + "</p>\n";
+    s += "<pre id=\"" + (i == 0 ? std::string("config") : "config-" + std::to_string(p.sweep.id)) + "\">" +
+         HtmlEscape(p.sweep.config_text) + "</pre>\n";
+  }
   s += "<script>" + std::string(kScript) + "</script>\n</body>\n</html>\n";
   return s;
 }

@@ -82,16 +82,18 @@ bool NonEmptyFile(const std::string& path) {
 StatusOr<ReportSummary> WriteReport(const ReportOptions& o) {
   if (o.out_dir.empty()) return InvalidArgumentError("the report needs an output directory");
   BTRL_ASSIGN_OR_RETURN(std::unique_ptr<storage::ResultReader> reader, storage::ResultReader::Open(o.db_path));
-  BTRL_ASSIGN_OR_RETURN(SweepData data, LoadSweep(*reader, o.sweep));
+  BTRL_ASSIGN_OR_RETURN(SweepData data, LoadSweeps(*reader, o.sweeps));
   const Table1 table = BuildTable1(data);
   std::vector<FigureSpec> figures = PlanFigures(data);
   const std::vector<ConvergenceRow> convergence = BuildConvergenceTable(figures);
 
   ReportSummary summary;
   summary.notes = SeedProblems(data);
-  if (!data.config_problem.empty()) {
-    summary.notes.push_back("the stored config is not a valid sweep config (" + data.config_problem +
-                            "): the expected seeds per cell are taken from the runs stored");
+  for (const SweepPart& part : data.sweeps) {
+    if (part.config_problem.empty()) continue;
+    summary.notes.push_back("the stored config of sweep " + std::to_string(part.sweep.id) +
+                            " is not a valid sweep config (" + part.config_problem +
+                            "): its expected seeds per cell are taken from the runs stored");
   }
 
   std::error_code ec;
@@ -108,7 +110,7 @@ StatusOr<ReportSummary> WriteReport(const ReportOptions& o) {
   BTRL_RETURN_IF_ERROR(write("convergence.md", ConvergenceMarkdown(convergence)));
   BTRL_RETURN_IF_ERROR(write("convergence.csv", ConvergenceCsv(convergence)));
 
-  const std::string provenance = "sweep " + std::to_string(o.sweep) + " of " + o.db_path;
+  const std::string provenance = SweepsText(data) + " of " + o.db_path;
   std::vector<IndexFigure> index_figures;
   for (FigureSpec& f : figures) {
     BTRL_ASSIGN_OR_RETURN(WrittenFigure w, WriteGnuplotFigure(f, o.out_dir, provenance));

@@ -1,15 +1,16 @@
-// WriteReport: `btrl report` — reads one sweep from a results database (read-only) and writes,
+// WriteReport: `btrl report` — reads one sweep, or several of one task that make one table (the
+// columns of Table 1 run as separate sweeps), from a results database (read-only) and writes,
 // into one directory, the paper's Table 1 (table1.md, table1.tex, table1.csv), the learning-curve
 // figures (Fig. 4a / 4b: <stem>.svg and <stem>.png drawn by gnuplot from <stem>.gp and data/*.dat,
 // with plot.sh re-running them all), the convergence table (convergence.md, convergence.csv) and
-// index.html showing all of it with the sweep's config, commit, seeds and wall time
+// index.html showing all of it with each sweep's config, commit, seeds and wall time
 // (sweep_data.h, table1.h, learning_curves.h, gnuplot_figure.h, index_html.h say what each holds).
 //
 // Missing or failed seeds are reported, never averaged away: cells and legends say
 // "n = 9 of 10", and index.html lists every failed run with its error.
 //
-// Errors, and what is left behind: a missing database, a non-btrl file or an unknown sweep are
-// refused before anything is written (kNotFound / kFailedPrecondition / kDataLoss, as
+// Errors, and what is left behind: a missing database, a non-btrl file, an unknown sweep or sweeps that
+// cannot share a report (sweep_data.h: LoadSweeps) are refused before anything is written (kNotFound / kFailedPrecondition / kDataLoss, as
 // storage::ResultReader). A report directory that cannot be written is kInternal. When gnuplot
 // cannot be run or fails, everything else (tables, data files, scripts, index.html with the
 // problem stated) is still written and the status is kFailedPrecondition naming the log
@@ -28,7 +29,7 @@ namespace btrl::report {
 
 struct ReportOptions {
   std::string db_path;  // the results database, opened read-only
-  int64_t sweep = 0;    // sweeps.id
+  std::vector<int64_t> sweeps;  // sweeps.id, one or more
   std::string out_dir;  // created if missing; existing report files in it are replaced
   // The gnuplot executable (looked up on PATH). Empty: write the data and scripts but do not
   // render the figures (index.html says so; not an error).

@@ -59,7 +59,7 @@ TEST(ReportBrowserTest, IndexShowsTheTableAndEveryFigure) {
   const testing::ReportFixture fixture = testing::BuildReportFixture(dir.File("fixture.db"));
   ReportOptions o;
   o.db_path = dir.File("fixture.db");
-  o.sweep = fixture.table1_sweep;
+  o.sweeps = {fixture.table1_sweep};
   o.out_dir = dir.File("report");
   auto summary = WriteReport(o);
   ASSERT_TRUE(summary.ok()) << summary.status();

@@ -43,10 +43,11 @@ class ReportTest : public ::testing::Test {
     db_ = dir_.File("fixture.db");
     fixture_ = testing::BuildReportFixture(db_);
   }
-  ReportOptions Options(int64_t sweep, const std::string& out) {
+  ReportOptions Options(int64_t sweep, const std::string& out) { return Options(std::vector{sweep}, out); }
+  ReportOptions Options(std::vector<int64_t> sweeps, const std::string& out) {
     ReportOptions o;
     o.db_path = db_;
-    o.sweep = sweep;
+    o.sweeps = std::move(sweeps);
     o.out_dir = dir_.File(out);
     return o;
   }
@@ -156,6 +157,37 @@ TEST_F(ReportTest, BadInputWritesNothing) {
   EXPECT_EQ(missing_db.status().code(), StatusCode::kNotFound);
   EXPECT_FALSE(fs::exists(dir_.File("none")));
   EXPECT_FALSE(fs::exists(dir_.File("missing.db")));
+  auto two_tasks = WriteReport(Options({fixture_.table1_sweep, fixture_.fig4b_sweep}, "none"));
+  ASSERT_FALSE(two_tasks.ok());
+  EXPECT_EQ(two_tasks.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(two_tasks.status().message(), "sweep " + std::to_string(fixture_.fig4b_sweep) +
+                                              " is of task obstacle2d-forbidden, sweep " +
+                                              std::to_string(fixture_.table1_sweep) + " of obstacle2d: report them apart");
+  auto twice = WriteReport(Options({fixture_.table1_sweep, fixture_.table1_sweep}, "none"));
+  ASSERT_FALSE(twice.ok());
+  EXPECT_EQ(twice.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_FALSE(fs::exists(dir_.File("none")));
+}
+
+TEST_F(ReportTest, SweepsRunApartMakeOneTable) {
+  // Table 1's flat-SAC column as its own sweep, reported with the BT-SAC sweep: one table with an
+  // n = 30 row, each sweep's config, commit and wall time on the page.
+  ReportOptions o = Options({fixture_.table1_sweep, fixture_.sac_column_sweep}, "both");
+  o.gnuplot = "";
+  auto summary = WriteReport(o);
+  ASSERT_TRUE(summary.ok()) << summary.status();
+  const std::string md = ReadFileBytes(o.out_dir + "/table1.md");
+  EXPECT_NE(md.find("| 30 | \u2013 | 1750 \u00b1 71 | \u2013 | \u2013 | 0.0 \u00b1 0.0 | \u2013 |"),
+            std::string::npos)
+      << md;
+  const std::string html = ReadFileBytes(o.out_dir + "/index.html");
+  const std::string sac = std::to_string(fixture_.sac_column_sweep);
+  for (const std::string& want : std::vector<std::string>{
+           "sweeps " + std::to_string(fixture_.table1_sweep) + " (table1-fixture), " + sac + " (sac30-fixture)",
+        "sweep " + std::to_string(fixture_.table1_sweep) + ": <code>0123abcd</code>; sweep " + sac + ": unknown",
+        "id=\"config-" + sac + "\"", "name: &quot;sac30-fixture&quot;", "the configs expand to 14 runs"}) {
+    EXPECT_NE(html.find(want), std::string::npos) << want;
+  }
 }
 
 }  // namespace

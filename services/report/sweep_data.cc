@@ -82,10 +82,21 @@ int MethodRank(const std::string& method) {
   return 4;
 }
 
-int SweepData::ExpectedSeeds(const CellKey& cell) const {
-  if (std::find(expected_cells.begin(), expected_cells.end(), cell) != expected_cells.end()) {
-    return num_seeds;
+std::string SweepText(const SweepPart& part) {
+  return "sweep " + std::to_string(part.sweep.id) + " (" + part.sweep.name + ")";
+}
+
+std::string SweepsText(const SweepData& data) {
+  if (data.sweeps.size() == 1) return SweepText(data.sweeps.front());
+  std::string s = "sweeps ";
+  for (size_t i = 0; i < data.sweeps.size(); ++i) {
+    s += (i ? ", " : "") + std::to_string(data.sweeps[i].sweep.id) + " (" + data.sweeps[i].sweep.name + ")";
   }
+  return s;
+}
+
+int SweepData::ExpectedSeeds(const CellKey& cell) const {
+  if (auto it = expected_seeds.find(cell); it != expected_seeds.end()) return it->second;
   int expected = 0;
   for (const RunData* r : RunsOf(cell)) expected = std::max(expected, r->info.record.seed_index + 1);
   return expected;
@@ -108,35 +119,42 @@ std::vector<CellKey> SweepData::Cells() const {
   return {cells.begin(), cells.end()};
 }
 
-StatusOr<SweepData> LoadSweep(storage::ResultReader& reader, int64_t sweep) {
-  SweepData data;
+namespace {
+
+// Appends sweep `sweep`'s part, expected cells and runs to `data`.
+Status AppendSweep(storage::ResultReader& reader, int64_t sweep, SweepData& data) {
   storage::RunFilter filter{.sweep = sweep};
   BTRL_ASSIGN_OR_RETURN(std::vector<storage::SweepInfo> sweeps, reader.Sweeps(filter));
   if (sweeps.size() != 1) return NotFoundError("sweep " + std::to_string(sweep) + " does not exist");
-  data.sweep = std::move(sweeps.front());
-  data.commit = CommitFromConfigText(data.sweep.config_text);
+  SweepPart part;
+  part.sweep = std::move(sweeps.front());
+  part.commit = CommitFromConfigText(part.sweep.config_text);
 
-  if (data.sweep.config_text.empty()) {
-    data.config_problem = "no config text was stored with this sweep";
+  if (part.sweep.config_text.empty()) {
+    part.config_problem = "no config text was stored with this sweep";
   } else {
-    auto loaded = config::SweepConfigFromText(data.sweep.config_text, "sweeps.config_text");
+    auto loaded = config::SweepConfigFromText(part.sweep.config_text, "sweeps.config_text");
     if (!loaded.ok()) {
-      data.config_problem = loaded.status().message();
+      part.config_problem = loaded.status().message();
     } else {
-      data.config = loaded->config;
-      data.num_seeds = loaded->config.num_seeds();
+      part.config = loaded->config;
       BTRL_ASSIGN_OR_RETURN(std::vector<config::RunSpec> specs, config::ExpandRuns(loaded->config));
+      part.expected_runs = static_cast<int>(specs.size());
       // A sweep with training_set "validation" trains every run on the validation contexts; its
       // runs are recognised by their context sets below, so its expected cells say so too.
       const bool on_validation = loaded->config.training_set() == config::kValidationTrainingSet;
       for (const config::RunSpec& s : specs) {
         CellKey k{s.task, s.method, s.num_contexts, s.num_actions, on_validation};
-        if (std::find(data.expected_cells.begin(), data.expected_cells.end(), k) == data.expected_cells.end()) {
+        auto [it, added] = data.expected_seeds.emplace(k, loaded->config.num_seeds());
+        if (added) {
           data.expected_cells.push_back(std::move(k));
+        } else {
+          it->second = std::max(it->second, loaded->config.num_seeds());
         }
       }
     }
   }
+  data.sweeps.push_back(std::move(part));
 
   BTRL_ASSIGN_OR_RETURN(std::vector<storage::RunInfo> runs, reader.Runs(filter));
   BTRL_ASSIGN_OR_RETURN(std::vector<storage::RunEvaluation> evals, reader.Evaluations(filter));
@@ -179,6 +197,49 @@ StatusOr<SweepData> LoadSweep(storage::ResultReader& reader, int64_t sweep) {
     if (started && finished && *finished >= *started) r.wall_seconds = *finished - *started;
     r.info = std::move(info);
     data.runs.push_back(std::move(r));
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+StatusOr<SweepData> LoadSweep(storage::ResultReader& reader, int64_t sweep) {
+  return LoadSweeps(reader, {sweep});
+}
+
+StatusOr<SweepData> LoadSweeps(storage::ResultReader& reader, const std::vector<int64_t>& sweeps) {
+  if (sweeps.empty()) return InvalidArgumentError("a report needs at least one sweep");
+  SweepData data;
+  std::map<CellKey, int64_t> sweep_of_cell;  // the sweep whose runs a cell holds
+  std::string task;                          // the first sweep's that has one
+  int64_t task_sweep = 0;
+  for (int64_t id : sweeps) {
+    for (const SweepPart& p : data.sweeps) {
+      if (p.sweep.id == id) return InvalidArgumentError("sweep " + std::to_string(id) + " is asked for twice");
+    }
+    const size_t first_run = data.runs.size();
+    BTRL_RETURN_IF_ERROR(AppendSweep(reader, id, data));
+    std::set<std::string> tasks;
+    if (data.sweeps.back().config) tasks.insert(data.sweeps.back().config->task());
+    for (size_t i = first_run; i < data.runs.size(); ++i) {
+      const CellKey& cell = data.runs[i].cell;
+      tasks.insert(cell.task);
+      // Two sweeps' runs in one cell would be averaged as if they were more seeds.
+      auto [it, added] = sweep_of_cell.emplace(cell, id);
+      if (!added && it->second != id) {
+        return InvalidArgumentError("sweeps " + std::to_string(it->second) + " and " + std::to_string(id) +
+                                    " both have runs of " + CellTitle(cell) + ": report them apart");
+      }
+    }
+    for (const std::string& t : tasks) {
+      if (task.empty()) {
+        task = t;
+        task_sweep = id;
+      } else if (t != task) {
+        return InvalidArgumentError("sweep " + std::to_string(id) + " is of task " + t + ", sweep " +
+                                    std::to_string(task_sweep) + " of " + task + ": report them apart");
+      }
+    }
   }
   return data;
 }

@@ -1,6 +1,9 @@
-// SweepData: everything the report shows about one sweep, read once from a results database —
-// the sweep and its config, every run with its status, validation result and learning curve, and
-// the runs the config says should exist — plus the rules that group runs into the paper's cells.
+// SweepData: everything the report shows about one sweep or several, read once from a results
+// database — each sweep and its config, every run with its status, validation result and learning
+// curve, and the runs the configs say should exist — plus the rules that group runs into the
+// paper's cells. Several sweeps make one report when a table's columns were run apart (Table 1's
+// BT-SAC column, its validation-set rows and flat SAC's column are separate configs); they must
+// share one task, since a table and its figures are of one task.
 //
 // "Trained on the validation set" (the paper's Table 1 bottom row) is not a column of the schema
 // (storage/schema.h, version 1). A run counts as trained on the validation set when its stored
@@ -9,14 +12,16 @@
 // grouping: "bt-sac-on-validation" is BT-SAC's validation row). Both rules read only stored
 // data, so no schema change is needed.
 //
-// Expected seeds: a cell of the config's grid (methods x num_contexts x num_actions) expects
-// num_seeds seeds; any other cell (a validation-set variant, or every cell when the config does
-// not parse) expects seed indices 0 .. its largest stored seed index, so a gap shows.
+// Expected seeds: a cell of a config's grid (methods x num_contexts x num_actions) expects that
+// config's num_seeds seeds (the largest, if two sweeps' grids share the cell); any other cell (a
+// validation-set variant, or every cell when the config does not parse) expects seed indices
+// 0 .. its largest stored seed index, so a gap shows.
 //
 // Thread safety: values; LoadSweep uses the reader for its duration.
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -53,17 +58,24 @@ struct RunData {
   std::optional<double> wall_seconds;       // finished_at - started_at (the last attempt only)
 };
 
-struct SweepData {
+// One sweep of the report, as stored.
+struct SweepPart {
   storage::SweepInfo sweep;
   // The stored config when it parses and validates; config_problem says why not otherwise.
   std::optional<config::SweepConfig> config;
   std::string config_problem;
-  // The commit that produced the sweep, from a "# commit: <rev>" comment line in the stored
-  // config text (schema version 1 has no column for it); empty when not recorded.
+  // The commit that produced the sweep, from the first "# commit: <rev>" comment line of the
+  // stored config text (the scheduler writes it; schema version 1 has no column for it); empty
+  // when not recorded.
   std::string commit;
-  std::vector<RunData> runs;  // ordered as ResultReader::Runs
-  std::vector<CellKey> expected_cells;  // the config's grid, in its order
-  int num_seeds = 0;                    // the config's num_seeds (0 without a config)
+  int expected_runs = 0;  // runs the config expands to (0 without a config)
+};
+
+struct SweepData {
+  std::vector<SweepPart> sweeps;  // in the order they were asked for
+  std::vector<RunData> runs;      // sweep by sweep, each ordered as ResultReader::Runs
+  std::vector<CellKey> expected_cells;  // the configs' grids, in their order, without repeats
+  std::map<CellKey, int> expected_seeds;  // seeds per cell of expected_cells
 
   // Seeds a cell expects (see the header comment).
   int ExpectedSeeds(const CellKey& cell) const;
@@ -75,6 +87,14 @@ struct SweepData {
 
 // Reads sweep `sweep` (kNotFound "sweep 7 does not exist" if absent).
 StatusOr<SweepData> LoadSweep(storage::ResultReader& reader, int64_t sweep);
+// Reads the sweeps into one report: kInvalidArgument for none, a repeat, or sweeps of different
+// tasks ("sweep 3 is of task obstacle2d-forbidden, sweep 1 of obstacle2d: report them apart");
+// kNotFound for an unknown id.
+StatusOr<SweepData> LoadSweeps(storage::ResultReader& reader, const std::vector<int64_t>& sweeps);
+
+// "sweep 3 (fig4b)"; for several, "sweeps 1 (table1), 2 (table1-validation)".
+std::string SweepText(const SweepPart& part);
+std::string SweepsText(const SweepData& data);
 
 // "2025-05-20T14:03:07.123Z" -> seconds since the epoch; nullopt for empty or malformed text.
 std::optional<double> ParseUtcTime(const std::string& iso);

@@ -183,9 +183,10 @@ TEST(Table1EmptyTest, ASweepWithoutRunsSaysSo) {
 
 TEST_F(Table1Test, SweepDataClassifiesRunsAndFindsTheCommit) {
   const SweepData d = Load(fixture_.table1_sweep);
-  EXPECT_EQ(d.commit, "0123abcd");
-  EXPECT_EQ(d.num_seeds, 3);
-  ASSERT_TRUE(d.config.has_value()) << d.config_problem;
+  ASSERT_EQ(d.sweeps.size(), 1u);
+  EXPECT_EQ(d.sweeps[0].commit, "0123abcd");
+  EXPECT_EQ(d.sweeps[0].expected_runs, 12);
+  ASSERT_TRUE(d.sweeps[0].config.has_value()) << d.sweeps[0].config_problem;
   EXPECT_EQ(d.expected_cells.size(), 4u);  // {bt-sac, sac} x {1, 5}
   int by_contexts = 0, by_name = 0;
   for (const RunData& r : d.runs) {

@@ -44,6 +44,7 @@ expect_error() {
 }
 expect_error "unknown sweep" 2 "sweep 9 does not exist" -- "$BTRL" report --db "$T/r.db" --sweep 9 --out "$T/x"
 expect_error "missing --sweep" 2 "--sweep ID is required" -- "$BTRL" report --db "$T/r.db" --out "$T/x"
+expect_error "a bad sweep list" 2 "'x' is not a sweep id" -- "$BTRL" report --db "$T/r.db" --sweep 1,x --out "$T/x"
 expect_error "missing --out" 2 "--out DIR is required" -- "$BTRL" report --db "$T/r.db" --sweep 1
 expect_error "missing database" 2 "does not exist" -- "$BTRL" report --db "$T/none.db" --sweep 1 --out "$T/x"
 [ ! -e "$T/x" ] && [ ! -e "$T/none.db" ] && pass "bad input writes nothing" || fail "bad input left files behind"

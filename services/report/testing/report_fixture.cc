@@ -34,6 +34,15 @@ num_seeds: 2
 episodes: 400
 )pb";
 
+// A column run apart (no commit line): reported together with table1-fixture.
+constexpr const char* kSacColumnConfig = R"pb(name: "sac30-fixture"
+task: "obstacle2d"
+methods: ["sac"]
+num_contexts: [30]
+num_seeds: 2
+episodes: 400
+)pb";
+
 std::vector<std::vector<double>> ValidationContexts() {
   return {{0.10, 0.10, 0.30}, {0.20, 0.15, 0.40}, {0.30, 0.20, 0.50}, {0.40, 0.25, 0.25}};
 }
@@ -161,6 +170,14 @@ ReportFixture BuildReportFixture(const std::string& db_path) {
     }
   }
   b.FinishSweep(f.fig4b_sweep);
+
+  f.sac_column_sweep = b.Sweep("sac30-fixture", kSacColumnConfig);
+  for (int s = 0; s < 2; ++s) {
+    r = b.Run(f.sac_column_sweep, task, "sac", 30, 3, s);
+    b.Checkpoint(r, sac_curve(s));
+    b.Finish(r, 1700 + 100 * s, 0);
+  }
+  b.FinishSweep(f.sac_column_sweep);
   return f;
 }
 

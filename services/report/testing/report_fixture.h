@@ -20,6 +20,9 @@
 // 2 seeds, all finished): validation means (bt-sac) 1300 + 10 * seed - 50 * (K - 3),
 // (episode) 900 + 10 * seed - 200 * (K - 3); collisions 0 (bt-sac) and K - 2 (episode).
 //
+// Sweep "sac30-fixture" (obstacle2d, K = 3, sac n = 30, 2 seeds, finished, no commit line), a
+// column run apart: validation means 1700, 1800; no collisions; curves as sac's above.
+//
 // Thread safety: test code.
 #pragma once
 
@@ -31,6 +34,7 @@ namespace btrl::report::testing {
 struct ReportFixture {
   int64_t table1_sweep = 0;
   int64_t fig4b_sweep = 0;
+  int64_t sac_column_sweep = 0;
 };
 
 // Creates the database at db_path (which must not exist). Dies on any storage error.
