@@ -76,6 +76,8 @@ fi
 expect_error "unknown task" 2 "unknown task 'maze'" -- "$BTRL" train --task maze
 expect_error "unknown method" 2 "unknown method 'ppo'" -- "$BTRL" train --method ppo
 expect_error "unknown flag" 2 "unknown flag --contxts" -- "$BTRL" train --contxts 3
+expect_error "a flat time limit on bt-sac" 2 "--flat-time-limit is for --method sac" -- "$BTRL" train --flat-time-limit observed
+expect_error "an unknown flat time limit" 2 "--flat-time-limit must be bootstrap or observed" -- "$BTRL" train --method sac --flat-time-limit never
 expect_error "bad number" 2 "--episodes: expected an integer" -- "$BTRL" train --episodes lots
 expect_error "K out of range" 2 "K = 3..6" -- "$BTRL" train --K 9
 expect_error "out-of-range context" 2 "context w_o = 0.5 is outside \[0.05, 0.3\]" -- "$BTRL" rollout --context 0.2,0.5,0.4
@@ -99,8 +101,8 @@ cp "$T/junk.db" "$T/junk.orig"
 expect_error "a corrupted file" 1 "is not a btrl results database" -- "$BTRL" query runs --db "$T/junk.db"
 cmp -s "$T/junk.db" "$T/junk.orig" && pass "the corrupted file is untouched" || fail "the corrupted file changed"
 "$BTRL" config "$SRC/deploy/configs/table1.pbtxt" >"$T/table1.out" 2>&1
-if grep -q "ok, 100 runs" "$T/table1.out"; then
-  pass "the Table 1 sweep config expands into 100 runs"
+if grep -q "ok, 50 runs" "$T/table1.out"; then
+  pass "the Table 1 BT-SAC sweep config expands into 50 runs"
 else
   fail "table1.pbtxt"
 fi
