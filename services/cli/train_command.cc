@@ -207,6 +207,7 @@ void PrintBoContexts(const train::Trainer& t, const train::BoLearner& bo, bool j
 int TrainCommand(const std::vector<std::string>& args) {
   train::TrainOptions o;
   std::string method = "bt-sac", format = "text", out_dir, hidden = "256,256", context_order = "uniform";
+  std::string flat_time_limit = config::kFlatTimeLimitBootstrap;
   int progress = 100, checkpoint_every = 100;
   std::string db;
   int64_t run_id = 0;
@@ -236,6 +237,9 @@ int TrainCommand(const std::vector<std::string>& args) {
   f.String("hidden", &hidden, "hidden layer widths of actor and critics");
   f.Int("max-policy-lag", &o.max_policy_lag,
         "transitions whose gradient steps may follow the next action (0: synchronous, as SB3)");
+  f.String("flat-time-limit", &flat_time_limit,
+           "sac: bootstrap (SPEC.md §2.2: the way-point budget truncates, unseen) | observed (the budget left "
+           "is observed and its end is terminal; docs/results.md)");
   f.Bool("one-hot-index", &o.one_hot_index, "bt-sac: observe the AN index one-hot instead of as a scalar");
   f.Int("bo-initial-points", &o.bo_initial_points, "bt-bo: Latin-hypercube points per context before the first GP");
   f.String("format", &format, "stdout format: text | jsonl");
@@ -251,6 +255,13 @@ int TrainCommand(const std::vector<std::string>& args) {
     return Fail("train", "--format must be text or jsonl, got '" + format + "'", 2);
   }
   o.method = method;
+  if (flat_time_limit != config::kFlatTimeLimitBootstrap && flat_time_limit != config::kFlatTimeLimitObserved) {
+    return Fail("train", "--flat-time-limit must be bootstrap or observed, got '" + flat_time_limit + "'", 2);
+  }
+  if (f.Given("flat-time-limit") && method != "sac") {
+    return Fail("train", "--flat-time-limit is for --method sac (flat SAC), not " + method, 2);
+  }
+  o.task.flat_budget_observed = flat_time_limit == config::kFlatTimeLimitObserved;
   if (auto m = rollout::FindMethod(method);
       m.ok() && (*m)->learner_kind() == rollout::LearnerKind::kBayesianOptimisation) {
     // BT-BO's own defaults: each context evaluated in turn, 200 evaluations per context.

@@ -192,6 +192,13 @@ Status ValidateSweepConfig(const SweepConfig& raw) {
   BTRL_RETURN_IF_ERROR(IntIn("base_seed", c.base_seed(), 0, int64_t{1} << 62));
   if (sac_methods) BTRL_RETURN_IF_ERROR(IntIn("episodes", c.episodes(), 1, 10000000));
   BTRL_RETURN_IF_ERROR(DistinctInts("num_actions", c.num_actions(), 3, 6));
+  if (c.has_flat_time_limit()) {
+    if (c.flat_time_limit() != kFlatTimeLimitBootstrap && c.flat_time_limit() != kFlatTimeLimitObserved) {
+      return Bad("flat_time_limit", "'" + c.flat_time_limit() + "' is not a time limit; allowed: " +
+                                        kFlatTimeLimitBootstrap + ", " + kFlatTimeLimitObserved);
+    }
+    if (!flat_sac) return Bad("flat_time_limit", "only method 'sac' (flat SAC) has a time limit to treat");
+  }
   if (c.num_actions_size() > 1 && flat_sac) {
     return Bad("num_actions", "flat SAC (method 'sac') has no K: list a single value with it");
   }

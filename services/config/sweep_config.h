@@ -20,6 +20,10 @@ namespace btrl::config {
 
 // training_set of a task that samples its contexts (obstacle2d): train on the validation contexts.
 inline constexpr const char* kValidationTrainingSet = "validation";
+// flat_time_limit values: SPEC.md §2.2's bootstrapped truncation (the default), or the budget left
+// observed and its end terminal (a departure, docs/results.md "Flat SAC").
+inline constexpr const char* kFlatTimeLimitBootstrap = "bootstrap";
+inline constexpr const char* kFlatTimeLimitObserved = "observed";
 
 // A config read from text: validated, with defaults applied, and the text it came from.
 struct LoadedSweepConfig {

@@ -125,6 +125,10 @@ TEST(SweepConfigTest, EachBadFieldIsNamedWithWhatIsAllowed) {
        "'validation': train on the validation contexts)"},
       {"", "task: \"pivoting-sim\" methods: \"bt-sac\" num_contexts: 4 training_set: \"validation\"",
        "training_set: 'validation' is not a training set; allowed: pi_i, pi_es, pi_el"},
+      {"flat_time_limit: \"observed\"", nullptr,
+       "flat_time_limit: only method 'sac' (flat SAC) has a time limit to treat"},
+      {"", "task: \"obstacle2d\" methods: \"sac\" num_contexts: 5 flat_time_limit: \"never\"",
+       "flat_time_limit: 'never' is not a time limit; allowed: bootstrap, observed"},
   };
   for (const BadCase& c : cases) {
     const std::string text = (c.base != nullptr ? std::string(c.base) : valid) + " " + c.extra;

@@ -69,6 +69,18 @@ TEST(TrainerTest, BtSacTakesOneGradientStepPerTransitionAfterWarmUp) {
   EXPECT_EQ((*t)->action_dim(), 2);
 }
 
+TEST(TrainerTest, FlatSacWithAnObservedBudgetSeesItAndStaysDeterministic) {
+  TrainOptions o = Tiny("sac");
+  o.task.flat_budget_observed = true;
+  auto t = Trainer::Create(o);
+  ASSERT_TRUE(t.ok()) << t.status();
+  EXPECT_EQ((*t)->obs_dim(), 6);  // [h_o, w_o, x_o, x, z, budget left]
+  const Result a = RunTiny(o), b = RunTiny(o), plain = RunTiny(Tiny("sac"));
+  ASSERT_EQ(a.curve.size(), 3u);
+  EXPECT_EQ(a.curve.back().mean_return, b.curve.back().mean_return);
+  EXPECT_NE(a.curve.back().mean_return, plain.curve.back().mean_return) << "the option changed nothing";
+}
+
 // Records every action request and transition of an episode.
 class CountingPolicy : public rollout::Policy {
  public:

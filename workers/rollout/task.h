@@ -31,6 +31,9 @@ struct TaskOptions {
   // Tasks with fixed context lists (Task::fixed_contexts): the named training set; empty, the
   // task's default (pivoting-sim: pi_i). Tasks without reject a non-empty value.
   std::string training_set;
+  // The flat-SAC environment (NewFlatEnv) observes its way-point budget and ends at it as a
+  // terminal, instead of a bootstrapped truncation it cannot see (sim/flat_obstacle2d_env.h).
+  bool flat_budget_observed = false;
 };
 
 // A task's own context lists, for tasks whose variations are a fixed dataset rather than a range

@@ -14,6 +14,9 @@ void FlatObstacle2dEnv::Observe(std::span<float> obs) const {
   const tasks::Context& c = world_.context();
   for (int k = 0; k < 3; ++k) obs[k] = static_cast<float>(c[k]);
   world_.State(obs.subspan(3, 2));
+  if (budget_observed_) {
+    obs[5] = static_cast<float>(o2d::kMaxSteps - world_.steps()) / static_cast<float>(o2d::kMaxSteps);
+  }
 }
 
 FlatStep FlatObstacle2dEnv::Step(std::span<const float> action) {
@@ -41,7 +44,7 @@ FlatStep FlatObstacle2dEnv::Step(std::span<const float> action) {
   }
   if (!step.terminal && world_.steps() >= o2d::kMaxSteps) {
     world_.Finish(bt::NodeStatus::kFailure);  // budget spent: outcome timeout
-    step.truncated = true;
+    (budget_observed_ ? step.terminal : step.truncated) = true;
   }
   step.reward = world_.TakeReward();
   return step;

@@ -6,7 +6,15 @@
 // pushing against the workspace edge) executes one way-point where the robot stands, so every
 // action spends budget and an episode always ends.
 //
-// Observation: [h_o, w_o, x_o, x, z]. Thread safety: none.
+// Observation: [h_o, w_o, x_o, x, z]. With budget_observed (sweep config flat_time_limit
+// "observed", a departure from SPEC.md §2.2), a 6th entry, the fraction of the budget left
+// ((200 - way-points) / 200), and the spent budget ends the episode as a terminal: the limit is
+// then part of the state, so ending there is the task's end, not a truncation to bootstrap
+// through. Without it the critic, not seeing the limit, values a state near G as the start of an
+// endless stream of goal rewards, worth far more than the terminal completion reward
+// (docs/results.md, "Flat SAC").
+//
+// Thread safety: none.
 #pragma once
 
 #include <span>
@@ -20,10 +28,12 @@ using rollout::FlatStep;
 
 class FlatObstacle2dEnv final : public rollout::FlatEnv {
  public:
-  static constexpr int kObsDim = 5;
+  static constexpr int kObsDim = 5;  // without the budget
   static constexpr int kActionDim = 2;
 
-  int obs_dim() const override { return kObsDim; }
+  explicit FlatObstacle2dEnv(bool budget_observed = false) : budget_observed_(budget_observed) {}
+
+  int obs_dim() const override { return kObsDim + (budget_observed_ ? 1 : 0); }
   int action_dim() const override { return kActionDim; }
   Status Reset(const tasks::Context& c) override;
   void Observe(std::span<float> obs) const override;
@@ -35,6 +45,7 @@ class FlatObstacle2dEnv final : public rollout::FlatEnv {
   int steps() const override { return world_.steps(); }
 
  private:
+  bool budget_observed_;
   Obstacle2dWorld world_;
 };
 

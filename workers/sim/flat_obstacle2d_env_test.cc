@@ -53,6 +53,26 @@ TEST(FlatObstacle2dEnvTest, TheWayPointBudgetTruncatesWithoutTerminating) {
   EXPECT_EQ(env.outcome(), tasks::Outcome::kTimeout);
 }
 
+TEST(FlatObstacle2dEnvTest, AnObservedBudgetIsSeenAndEndsAsATerminal) {
+  FlatObstacle2dEnv env(/*budget_observed=*/true);
+  ASSERT_EQ(env.obs_dim(), 6);
+  ASSERT_TRUE(env.Reset({0.05, 0.05, 0.6}).ok());
+  float obs[6];
+  env.Observe(obs);
+  EXPECT_FLOAT_EQ(obs[5], 1.0f);
+  const float up[2] = {0.0f, 1.0f}, down[2] = {0.0f, -1.0f};
+  FlatStep s = env.Step(up);  // 0.05 up: 5 way-points
+  env.Observe(obs);
+  EXPECT_FLOAT_EQ(obs[5], 195.0f / 200.0f);
+  EXPECT_FLOAT_EQ(obs[4], 0.10f);
+  for (int i = 1; i < 100 && !s.done(); ++i) s = env.Step(i % 4 < 2 ? up : down);
+  EXPECT_TRUE(s.terminal);
+  EXPECT_FALSE(s.truncated);
+  env.Observe(obs);
+  EXPECT_FLOAT_EQ(obs[5], 0.0f);
+  EXPECT_EQ(env.outcome(), tasks::Outcome::kTimeout);
+}
+
 TEST(FlatObstacle2dEnvTest, PushingAgainstTheWorkspaceEdgeStillSpendsBudget) {
   FlatObstacle2dEnv env;
   ASSERT_TRUE(env.Reset({0.05, 0.05, 0.6}).ok());

@@ -17,8 +17,12 @@ namespace {
 
 class Obstacle2dTask final : public rollout::Task {
  public:
-  Obstacle2dTask(std::string name, std::shared_ptr<const bt::Tree> tree, std::string source)
-      : name_(std::move(name)), tree_(std::move(tree)), source_(std::move(source)) {}
+  Obstacle2dTask(std::string name, std::shared_ptr<const bt::Tree> tree, std::string source,
+                 bool flat_budget_observed)
+      : name_(std::move(name)),
+        tree_(std::move(tree)),
+        source_(std::move(source)),
+        flat_budget_observed_(flat_budget_observed) {}
 
   const std::string& name() const override { return name_; }
   const tasks::ContextSpace& context_space() const override { return tasks::obstacle2d::Space(); }
@@ -30,13 +34,14 @@ class Obstacle2dTask final : public rollout::Task {
   }
   StatusOr<std::unique_ptr<rollout::FlatEnv>> NewFlatEnv() const override {
     if (name_ != "obstacle2d") return rollout::Task::NewFlatEnv();  // SPEC.md §2.2 defines one
-    return std::unique_ptr<rollout::FlatEnv>(new FlatObstacle2dEnv());
+    return std::unique_ptr<rollout::FlatEnv>(new FlatObstacle2dEnv(flat_budget_observed_));
   }
 
  private:
   std::string name_;
   std::shared_ptr<const bt::Tree> tree_;
   std::string source_;
+  bool flat_budget_observed_;
 };
 
 class PivotingTask final : public rollout::Task {
@@ -105,7 +110,12 @@ StatusOr<std::unique_ptr<rollout::Task>> MakeObstacle2d(const rollout::TaskOptio
   BTRL_ASSIGN_OR_RETURN(
       auto tree,
       LoadTree(options, factory, options.name + "_k" + std::to_string(options.num_actions), &source));
-  return std::unique_ptr<rollout::Task>(new Obstacle2dTask(options.name, tree, source));
+  if (options.flat_budget_observed && options.name != "obstacle2d") {
+    return InvalidArgumentError("the flat time limit 'observed' is for obstacle2d's flat-SAC environment; " +
+                                options.name + " has none");
+  }
+  return std::unique_ptr<rollout::Task>(
+      new Obstacle2dTask(options.name, tree, source, options.flat_budget_observed));
 }
 
 StatusOr<std::unique_ptr<rollout::Task>> MakePivotingWith(
