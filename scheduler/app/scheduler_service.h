@@ -33,9 +33,11 @@ struct SchedulerOptions {
   int max_item_failures = 5;      // an episode failing this often fails its run
   int runs_per_slot = 1;          // runs placed per learner slot: with 2, while one run's worker simulates,
                                   // its slot trains another (lag 0 keeps each run sequential)
-  int train_window = 2;           // training episodes of a run out at once: with 2, episode e + 1's worker
+  int train_window = 1;           // training episodes of a run out at once: with 2, episode e + 1's worker
                                   // resets and reaches its first decision while e runs; the learner serves
-                                  // e + 1 only after e has ended, so results do not change
+                                  // e + 1 only after e has ended, so results do not change. 1 measured
+                                  // faster as a sweep (docs/service-measurements.md): the worker held
+                                  // ahead is a process the two cores also have to run
 };
 
 class SchedulerService {

@@ -123,6 +123,27 @@ void BenchSac(int steps, double gemm) {
               e, e / p, 100.0 * e / ceiling);
   std::printf("sac.vs_sb3_reference          %.2fx  (SB3 2.4.1 measured 91-96 steps/s on this machine kind)\n",
               e / 96.0);
+
+  // Two learners on two threads of this process, as a learner's slots run: each thread's steps/s
+  // against one thread alone (two processes at once are measured by running two benches).
+  const int threads = 2;
+  std::vector<rl::ReplayBuffer> buffers;
+  std::vector<std::unique_ptr<rl::SacLearner>> learners;
+  for (int t = 0; t < threads; ++t) {
+    buffers.push_back(FilledBuffer(6, 2, 5000));
+    learners.push_back(std::make_unique<rl::SacLearner>(o, 1 + t));
+  }
+  std::vector<double> rates(threads);
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) {
+    pool.emplace_back([&, t] {
+      Rng noise(3 + t);
+      rates[t] = UpdatesPerSecond(buffers[t], steps * 2, [&](rl::SacBatch& b) { (void)learners[t]->Update(b, noise); });
+    });
+  }
+  for (std::thread& th : pool) th.join();
+  std::printf("sac.explicit_two_threads      %.1f and %.1f steps/s per thread  (%.0f%% of one thread alone)\n",
+              rates[0], rates[1], 100.0 * (rates[0] + rates[1]) / 2 / e);
 }
 
 void BenchRollout(double seconds) {

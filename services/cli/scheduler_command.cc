@@ -14,7 +14,7 @@ int SchedulerCommand(const std::vector<std::string>& args) {
   f.String("status-file", &o.status_file, "live status JSON for `btrl sweep status` (default <db>.status.json)");
   f.Double("worker-timeout", &o.worker_timeout_s, "seconds of silence after which a worker is gone");
   f.Int("runs-per-slot", &o.runs_per_slot, "runs placed per learner slot (one trains while another's worker simulates)");
-  f.Int("train-window", &o.train_window, "training episodes of a run out at once (2: the next one's worker gets ready while one runs)");
+  f.Int("train-window", &o.train_window, "training episodes of a run out at once (1 or 2: the next one's worker gets ready while one runs)");
   f.Double("learner-timeout", &o.learner_timeout_s, "seconds of silence after which a learner is gone");
   AddDdsFlags(f, &o.dds);
   if (auto exit_code = f.ParseCommandLine(args)) return *exit_code;

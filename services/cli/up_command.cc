@@ -75,13 +75,15 @@ Status EnsureIdentity(const std::string& dir, const std::string& name, pki::Role
 
 int UpCommand(const std::vector<std::string>& args) {
   std::string db = "btrl.db", log_dir;
-  int slots = 0, workers = 0, runs_per_slot = 1, train_window = 2;
+  int slots = 0, workers = 0, runs_per_slot = 1, train_window = 1;
   dds::DdsOptions d;
   Flags f("up");
   f.String("db", &db, "the results database");
   f.Int("slots", &slots, "learner slots (runs trained at once; 0: one per core)");
   f.Int("runs-per-slot", &runs_per_slot, "runs placed per slot: one trains while another's worker simulates");
-  f.Int("train-window", &train_window, "training episodes of a run out at once (1 or 2)");
+  f.Int("train-window", &train_window,
+        "training episodes of a run out at once (1 or 2: the next is leased while one runs; measured slower as a "
+        "sweep on 2 cores)");
   f.Int("workers", &workers, "simulation workers (0: slots x runs-per-slot x train-window + 1)");
   f.String("log-dir", &log_dir, "per-process logs (default <db>.logs)");
   AddDdsFlags(f, &d);

@@ -171,7 +171,9 @@ if [ "$SECURE" = 0 ]; then
   for _ in $(seq 1 100); do ip netns exec "$P-s" ss -uln | grep -q "10.77.0.1:11811" && break; sleep 0.1; done
 fi
 # shellcheck disable=SC2046  # sec's words are flags
-ip netns exec "$P-s" "${ENV[@]}" "$BTRL" scheduler --db "$T/net.db" "${NET[@]}" $(sec scheduler) >"$T/scheduler.log" 2>&1 &
+# Train window 2 across the hosts (window 1, the default, on the one host): a run's next episode is
+# leased ahead, so the link cut also takes leases ahead with it, and results must still be equal.
+ip netns exec "$P-s" "${ENV[@]}" "$BTRL" scheduler --db "$T/net.db" --train-window 2 "${NET[@]}" $(sec scheduler) >"$T/scheduler.log" 2>&1 &
 PIDS+=($!)
 ip netns exec "$P-l" "${ENV[@]}" "$BTRL" learner --slots 2 --id hostl/learner "${NET[@]}" $(sec learner) >"$T/learner.log" 2>&1 &
 PIDS+=($!)

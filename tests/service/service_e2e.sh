@@ -54,9 +54,11 @@ results() {  # DB RUN_FILTER -> curve and evaluation rows without run ids
     "SELECT r.num_contexts, r.seed, e.context_idx, e.episode_return, e.outcome, e.steps FROM evaluations e JOIN runs r ON r.id = e.run_id ORDER BY r.num_contexts, r.seed, e.context_idx"
 }
 
-# start_up DOMAIN DB WORKERS: runs `btrl up` in the background; echoes nothing, sets UP_PID.
+# start_up DOMAIN DB WORKERS [WINDOW]: runs `btrl up` in the background (train window WINDOW,
+# default 1 as `btrl up`'s); echoes nothing, sets UP_PID. The 3-worker equivalence and the fault
+# sweep use window 2, so the lease-ahead paths (and their recovery from a lost worker) stay tested.
 start_up() {
-  "$BTRL" up --domain "$1" --db "$2" --slots 2 --workers "$3" >"$T/up-$1.log" 2>&1 &
+  "$BTRL" up --domain "$1" --db "$2" --slots 2 --workers "$3" --train-window "${4:-1}" >"$T/up-$1.log" 2>&1 &
   UP_PID=$!
   PIDS+=("$UP_PID")
 }
@@ -68,7 +70,7 @@ stop_up() {
 results "$T/train.db" >"$T/train.csv"
 for workers in 1 3; do
   d=$((BASE_DOMAIN + workers))
-  start_up "$d" "$T/svc$workers.db" "$workers"
+  start_up "$d" "$T/svc$workers.db" "$workers" $(( workers > 1 ? 2 : 1 ))
   if timeout 300 "$BTRL" sweep launch "$T/one.pbtxt" --wait --domain "$d" >"$T/launch$workers.out" 2>"$T/launch$workers.err"; then
     results "$T/svc$workers.db" >"$T/svc$workers.csv"
     if [ -s "$T/train.csv" ] && cmp -s "$T/train.csv" "$T/svc$workers.csv" && [ "$(wc -l <"$T/train.csv")" -eq 10 ]; then
@@ -102,7 +104,7 @@ stop_up
 results "$T/clean.db" >"$T/clean.csv"
 
 d=$((BASE_DOMAIN + 11))
-start_up "$d" "$T/faults.db" 2
+start_up "$d" "$T/faults.db" 2 2
 timeout 400 "$BTRL" sweep launch "$T/three.pbtxt" --wait --domain "$d" >/dev/null 2>"$T/faults.err" &
 LAUNCH=$!
 PIDS+=("$LAUNCH")
