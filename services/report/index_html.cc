@@ -202,7 +202,7 @@ std::string StatusCounts(const SweepData& d) {
     all_configs &= p.config.has_value();
   }
   if (all_configs && !d.sweeps.empty()) {
-    s += std::string(d.sweeps.size() > 1 ? "; the configs expand to " : "; the config expands to") +
+    s += std::string(d.sweeps.size() > 1 ? "; the configs expand to " : "; the config expands to ") +
          std::to_string(expected) + " runs";
   }
   return HtmlEscape(s);

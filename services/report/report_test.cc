@@ -107,7 +107,8 @@ TEST_F(ReportTest, WritesTablesFiguresAndIndex) {
   for (const char* s : {"<table id=\"table1\">", "<img src=\"fig4a.svg\"", "0123abcd", "table1-fixture",
                         "BT-SAC, n = 5, K = 3: 2 of 3 seeds finished (seed 2 failed: worker lost)",
                         "SAC, n = 5, K = 3: 2 of 3 seeds finished (seed 2 running)", "1520 ± 28 (n = 2 of 3)",
-                        "sweep not finished", "Trained on validation set (n = 4)", "num_seeds: 3"}) {
+                        "sweep not finished", "Trained on validation set (n = 4)", "num_seeds: 3",
+                        "; the config expands to 12 runs"}) {
     EXPECT_NE(html.find(s), std::string::npos) << s;
   }
   EXPECT_EQ(summary->notes.size(), 2u);
