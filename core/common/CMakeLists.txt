@@ -1,8 +1,8 @@
 # btrl_common: Status, logging, seeded random streams, clocks. Depends on nothing.
-add_library(btrl_common status.cc logging.cc random.cc)
+add_library(btrl_common status.cc logging.cc random.cc commit_stamp.cc)
 target_include_directories(btrl_common PUBLIC ${PROJECT_SOURCE_DIR})
 
-btrl_test(NAME common_test SOURCES status_test.cc random_test.cc LIBS btrl_common)
+btrl_test(NAME common_test SOURCES status_test.cc random_test.cc commit_stamp_test.cc LIBS btrl_common)
 
 # btrl_build_info: BuildCommit(), regenerated at every build (cmake/build_commit.cmake).
 set(BTRL_BUILD_COMMIT_CC ${CMAKE_CURRENT_BINARY_DIR}/build_commit.cc)

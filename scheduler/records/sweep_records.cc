@@ -1,6 +1,7 @@
 #include "scheduler/records/sweep_records.h"
 
 #include "core/common/build_info.h"
+#include "core/common/commit_stamp.h"
 #include "workers/rollout/run_plan.h"
 
 namespace btrl::scheduler {
@@ -8,8 +9,7 @@ namespace btrl::scheduler {
 StatusOr<SweepRows> RecordSweep(storage::ResultStore* store, const std::string& name,
                                 const std::string& config_text, const std::vector<config::RunSpec>& specs) {
   SweepRows rows;
-  // The first "# commit:" line is the one a report reads (services/report/sweep_data.h).
-  const std::string stamped = std::string("# commit: ") + BuildCommit() + "\n" + config_text;
+  const std::string stamped = CommitStampLine(BuildCommit()) + config_text;
   BTRL_ASSIGN_OR_RETURN(rows.sweep, store->CreateSweep(name, stamped));
   for (const config::RunSpec& spec : specs) {
     const rollout::SeedPlan seeds = rollout::DeriveSeeds(spec.seed, spec.num_contexts);

@@ -1,5 +1,5 @@
-// The rows a sweep starts with: the sweep (its config text verbatim after a "# commit: <rev>"
-// line naming the build that recorded it, core/common/build_info.h) and one run row per expanded
+// The rows a sweep starts with: the sweep (its config text verbatim after the commit stamp of the
+// build that recorded it, core/common/commit_stamp.h) and one run row per expanded
 // cell, each with the seeds JSON of its random streams (rollout::DeriveSeeds), written the same
 // way by the scheduler (`btrl sweep launch`) and by `btrl train --db` (a one-run sweep). No DDS.
 //

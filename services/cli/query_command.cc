@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <map>
 
+#include "core/common/commit_stamp.h"
 #include "services/cli/commands.h"
 #include "services/cli/flags.h"
 #include "storage/result_reader.h"
@@ -209,7 +210,9 @@ int QueryCommand(const std::vector<std::string>& args) {
   if (kind == "config") {
     auto sweeps = (*reader)->Sweeps({.sweep = filter.sweep});
     if (!sweeps.ok()) return FailWith("query", sweeps.status());
-    std::fputs(sweeps->front().config_text.c_str(), stdout);
+    // As launched: without the commit stamp the scheduler put before it (core/common/commit_stamp.h).
+    const std::string_view text = WithoutCommitStamp(sweeps->front().config_text);
+    std::fwrite(text.data(), 1, text.size(), stdout);
     std::fflush(stdout);
     return 0;
   }

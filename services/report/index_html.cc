@@ -122,7 +122,7 @@ std::string CommitsHtml(const SweepData& d) {
   for (const SweepPart& p : d.sweeps) commits.insert(p.commit);
   if (commits.size() == 1 && !commits.begin()->empty()) return "<code>" + HtmlEscape(*commits.begin()) + "</code>";
   if (commits.size() == 1) {
-    return "unknown (not recorded: schema version 1 has no commit column and the config text has no "
+    return "unknown (recorded before btrl stamped sweeps with their commit, and the config text has no "
            "&quot;# commit:&quot; line)";
   }
   std::string s;

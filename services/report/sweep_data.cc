@@ -7,6 +7,7 @@
 #include <map>
 #include <set>
 
+#include "core/common/commit_stamp.h"
 #include "services/config/run_spec.h"
 #include "services/config/sweep_config.h"
 
@@ -19,8 +20,10 @@ bool EndsWith(std::string_view s, std::string_view suffix) {
   return s.size() >= suffix.size() && s.substr(s.size() - suffix.size()) == suffix;
 }
 
-// The value of the first "# commit: <rev>" comment line, trimmed.
+// The stamp's commit (core/common/commit_stamp.h); without one, the value of the first
+// "# commit: <rev>" comment line, trimmed.
 std::string CommitFromConfigText(const std::string& text) {
+  if (std::string stamped = StampedCommit(text); !stamped.empty()) return stamped;
   size_t pos = 0;
   while (pos < text.size()) {
     size_t end = text.find('\n', pos);

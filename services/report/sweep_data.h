@@ -64,9 +64,9 @@ struct SweepPart {
   // The stored config when it parses and validates; config_problem says why not otherwise.
   std::optional<config::SweepConfig> config;
   std::string config_problem;
-  // The commit that produced the sweep, from the first "# commit: <rev>" comment line of the
-  // stored config text (the scheduler writes it; schema version 1 has no column for it); empty
-  // when not recorded.
+  // The commit that produced the sweep: the scheduler's commit stamp on the stored config text
+  // (core/common/commit_stamp.h; schema version 1 has no column for it), or else the first
+  // "# commit: <rev>" comment line of the config itself; empty when neither is there.
   std::string commit;
   int expected_runs = 0;  // runs the config expands to (0 without a config)
 };

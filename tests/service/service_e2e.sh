@@ -83,6 +83,14 @@ for workers in 1 3; do
   fi
   stop_up
 done
+# The stored config names the build that ran it, and `btrl query config` gives back the file.
+stamp=$("$BTRL" sql --db "$T/svc1.db" --format csv "SELECT substr(config_text, 1, 29) FROM sweeps" | tail -1)
+if [ "$stamp" = "# recorded by btrl at commit " ] &&
+   "$BTRL" query config --db "$T/svc1.db" --sweep 1 | cmp -s - "$T/one.pbtxt"; then
+  pass "the sweep is stamped with its commit and btrl query config prints the file as launched"
+else
+  fail "commit stamp: '$stamp'; query config: $("$BTRL" query config --db "$T/svc1.db" --sweep 1 | diff - "$T/one.pbtxt" | head -3)"
+fi
 
 # 2. Faults.
 cat >"$T/three.pbtxt" <<'CFG'
