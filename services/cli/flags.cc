@@ -176,4 +176,19 @@ StatusOr<std::vector<double>> ParseDoubleList(const std::string& text, const std
   return out;
 }
 
+StatusOr<std::vector<int64_t>> ParseIdList(const std::string& text, const std::string& what,
+                                           const std::string& noun) {
+  auto bad = [&](const std::string& item) { return InvalidArgumentError(what + ": '" + item + "' is not " + noun); };
+  if (text.empty() || text.back() == ',') return bad("");  // getline drops a last empty item
+  std::vector<int64_t> out;
+  std::string item;
+  std::istringstream is(text);
+  while (std::getline(is, item, ',')) {
+    int64_t v;
+    if (!ParseInt64(item, &v) || v <= 0) return bad(item);
+    out.push_back(v);
+  }
+  return out;
+}
+
 }  // namespace btrl::cli

@@ -59,5 +59,8 @@ class Flags {
 
 // "0.2,0.1,0.4" -> {0.2, 0.1, 0.4}; names `what` in the error.
 StatusOr<std::vector<double>> ParseDoubleList(const std::string& text, const std::string& what);
+// "3,1,2" -> {3, 1, 2}: positive ids; an item that is not one is "<what>: '<item>' is not <noun>".
+StatusOr<std::vector<int64_t>> ParseIdList(const std::string& text, const std::string& what,
+                                           const std::string& noun);
 
 }  // namespace btrl::cli

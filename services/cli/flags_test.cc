@@ -46,5 +46,16 @@ TEST(ParseDoubleListTest, SplitsOnCommasAndRejectsNonNumbers) {
   EXPECT_FALSE(ParseDoubleList("nan", "--theta").ok());
 }
 
+TEST(ParseIdListTest, TakesPositiveIdsAndNamesTheBadOne) {
+  auto v = ParseIdList("3,1,12", "--sweep", "a sweep id");
+  ASSERT_TRUE(v.ok()) << v.status();
+  EXPECT_EQ(*v, (std::vector<int64_t>{3, 1, 12}));
+  for (const char* bad : {"1,x", "0", "-2", "1,", ",1", "", "1.5"}) {
+    auto r = ParseIdList(bad, "--sweep", "a sweep id");
+    EXPECT_FALSE(r.ok()) << bad;
+  }
+  EXPECT_EQ(ParseIdList("1,x", "--sweep", "a sweep id").status().message(), "--sweep: 'x' is not a sweep id");
+}
+
 }  // namespace
 }  // namespace btrl::cli

@@ -1,9 +1,8 @@
 // `btrl report --sweep ID --db FILE --out DIR`: the paper's Table 1, Fig. 4a/4b and an index.html
-// for one sweep, or several of one task as one table (services/report/report.h). A thin adapter: flags in, WriteReport, a summary out.
+// for one sweep, or several of one task as one table (services/report/report.h). A thin adapter:
+// flags in, WriteReport, a summary out.
 // The database is opened read-only, so a report can be taken while the sweep still runs.
-#include <algorithm>
 #include <cstdio>
-#include <cstdlib>
 
 #include "services/cli/commands.h"
 #include "services/cli/flags.h"
@@ -30,17 +29,9 @@ int ReportCommand(const std::vector<std::string>& args) {
 
   report::ReportOptions o;
   o.db_path = db;
-  for (size_t start = 0; start <= sweeps.size();) {
-    const size_t comma = std::min(sweeps.find(',', start), sweeps.size());
-    const std::string id = sweeps.substr(start, comma - start);
-    char* end = nullptr;
-    const long long value = std::strtoll(id.c_str(), &end, 10);
-    if (id.empty() || *end != '\0' || value <= 0) {
-      return Fail("report", "--sweep: '" + id + "' is not a sweep id (want ID or ID,ID,...)", 2);
-    }
-    o.sweeps.push_back(value);
-    start = comma + 1;
-  }
+  auto ids = ParseIdList(sweeps, "--sweep", "a sweep id (want ID or ID,ID,...)");
+  if (!ids.ok()) return Fail("report", ids.status().message(), 2);
+  o.sweeps = std::move(*ids);
   o.out_dir = out;
   o.gnuplot = no_figures ? "" : gnuplot;
   auto summary = report::WriteReport(o);
