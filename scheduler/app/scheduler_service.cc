@@ -130,6 +130,18 @@ class SchedulerService::Impl {
   Status Run(const std::atomic<bool>* stop);
 
  private:
+  // Makes the DDS participant, its writers and readers; Disconnect() deletes them (a write
+  // in between does nothing).
+  Status Connect();
+  void Disconnect();
+  // Re-creates the participant when, since it was made, no learner or worker has been heard
+  // while runs wait to be placed: after a SIGKILL and restart on one host, or once at a job's
+  // start, the learners and workers went on unheard for good (services/common/stale_link.h has
+  // their side). Tries kLonelyS after the participant was made, then after 40, 80, 160 s, then
+  // every 160 s; a learner or worker that does not exist yet costs a re-creation every few minutes.
+  void RelinkIfLonely(double now);
+  static constexpr double kLonelyS = 20.0;
+  static constexpr double kLonelyMaxS = 160.0;
   void Push(Message m) {
     std::lock_guard<std::mutex> lock(mu_);
     queue_.push_back(std::move(m));
@@ -193,6 +205,10 @@ class SchedulerService::Impl {
   std::map<std::pair<std::string, uint64_t>, msg::SweepReply> replies_;
   std::set<uint64_t> banned_;  // worker incarnations refused for claiming a taken id
   double last_status_ = 0, last_maintenance_ = 0;
+  double connected_at_ = 0;       // when the current participant was made
+  bool heard_since_connect_ = false;  // a learner or worker status arrived on it
+  double lonely_wait_ = kLonelyS;
+  const std::atomic<bool>* stop_ = nullptr;  // Run()'s
   bool place_due_ = false;
   bool train_lost_ = false;  // a training lease went back since the last Assign (see CancelAheadOfLost)  // a slot came free: place before the next maintenance period
 };
@@ -220,6 +236,12 @@ StatusOr<std::unique_ptr<SchedulerService>> SchedulerService::Create(const Sched
 Status SchedulerService::Impl::Init() {
   BTRL_ASSIGN_OR_RETURN(store_, storage::ResultStore::Open(options_.db));
   BTRL_RETURN_IF_ERROR(LoadUnfinished());
+  return Connect();
+}
+
+Status SchedulerService::Impl::Connect() {
+  connected_at_ = service::MonotonicSeconds();
+  heard_since_connect_ = false;
   dds::DdsOptions d = options_.dds;
   d.name = "btrl scheduler";
   BTRL_ASSIGN_OR_RETURN(dds_, dds::Participant::Create(d));
@@ -404,6 +426,8 @@ void SchedulerService::Impl::Handle(const msg::SweepRequest& r) {
 
 void SchedulerService::Impl::Handle(const msg::WorkerStatus& s) {
   if (s.protocol() != msg::kProtocolVersion) return;
+  heard_since_connect_ = true;
+  lonely_wait_ = kLonelyS;
   const double now = service::MonotonicSeconds();
   auto it = workers_.find(s.worker_id().to_string());
   if (banned_.contains(s.incarnation())) {
@@ -451,6 +475,8 @@ void SchedulerService::Impl::Handle(const msg::WorkerStatus& s) {
 
 void SchedulerService::Impl::Handle(const msg::LearnerStatus& s) {
   if (s.protocol() != msg::kProtocolVersion) return;
+  heard_since_connect_ = true;
+  lonely_wait_ = kLonelyS;
   auto it = learners_.find(s.learner_id().to_string());
   if (it != learners_.end() && it->second.incarnation != s.incarnation()) {
     LoseLearner(s.learner_id().to_string(), "it restarted");
@@ -642,6 +668,37 @@ void SchedulerService::Impl::CheckLiveness(double now) {
     if (now - l.last_seen > options_.learner_timeout_s) lost.push_back(id);
   }
   for (const std::string& id : lost) LoseLearner(id, "silent for " + std::to_string(options_.learner_timeout_s) + " s");
+}
+
+void SchedulerService::Impl::RelinkIfLonely(double now) {
+  if (heard_since_connect_ || now - connected_at_ < lonely_wait_) return;
+  int waiting = 0;
+  for (const auto& [id, r] : runs_) {
+    waiting += r.phase == RunState::kPending && !sweeps_[r.sweep_id].stopped;
+  }
+  if (waiting == 0) return;
+  BTRL_LOG(WARNING) << "scheduler: no learner or worker heard in the " << static_cast<int>(now - connected_at_)
+                    << " s since the DDS participant was made, with " << waiting
+                    << " run(s) waiting; re-creating the DDS participant (next try after "
+                    << static_cast<int>(std::min(2 * lonely_wait_, kLonelyMaxS)) << " s)";
+  lonely_wait_ = std::min(2 * lonely_wait_, kLonelyMaxS);
+  Disconnect();  // the old listeners are gone before the new participant is made
+  while (!(stop_ != nullptr && stop_->load())) {
+    Status st = Connect();
+    if (st.ok()) return;
+    Disconnect();
+    BTRL_LOG(WARNING) << "scheduler: re-creating the DDS participant failed: " << st.message() << "; retrying in 1 s";
+    std::this_thread::sleep_for(std::chrono::seconds(1));
+  }
+}
+
+void SchedulerService::Impl::Disconnect() {
+  assign_w_ = {};
+  place_w_ = {};
+  chunk_w_ = {};
+  reply_w_ = {};
+  status_w_ = {};
+  dds_.reset();
 }
 
 void SchedulerService::Impl::DropStaleRuns(const std::string& id, LearnerView& l) {
@@ -954,6 +1011,23 @@ void SchedulerService::Impl::PublishStatus(double now) {
   status::ServiceStatus file;
   file.set_unix_time(static_cast<double>(service::WallNanos()) * 1e-9);
   file.set_scheduler_pid(getpid());
+  std::vector<msg::SlotLoad> slots;
+  for (const auto& [lid, l] : learners_) {
+    msg::SlotLoad& sl = slots.emplace_back();
+    sl.learner_id(lid);
+    sl.slots(l.slots);
+    sl.runs(static_cast<int32_t>(l.hosted.size()));
+    sl.gradient_steps_per_s(l.steps_per_s);
+    sl.busy_fraction(l.busy);
+  }
+  std::vector<msg::WorkerLoad> workers;
+  for (const auto& [wid, w] : workers_) {
+    msg::WorkerLoad& wl = workers.emplace_back();
+    wl.worker_id(wid);
+    wl.alive(w.alive);
+    wl.busy_fraction(w.busy);
+    wl.episodes_done(w.episodes_done);
+  }
   for (auto& [sid, s] : sweeps_) {
     msg::SweepStatus st;
     st.protocol(msg::kProtocolVersion);
@@ -1009,23 +1083,21 @@ void SchedulerService::Impl::PublishStatus(double now) {
     p->set_episodes_per_s(eps);
     p->set_eta_s(eta);
     p->set_wall_s(now - s.started);
-    for (const auto& [lid, l] : learners_) {
-      msg::SlotLoad sl;
-      sl.learner_id(lid);
-      sl.slots(l.slots);
-      sl.runs(static_cast<int32_t>(l.hosted.size()));
-      sl.gradient_steps_per_s(l.steps_per_s);
-      sl.busy_fraction(l.busy);
-      st.slots().push_back(sl);
-    }
-    for (const auto& [wid, w] : workers_) {
-      msg::WorkerLoad wl;
-      wl.worker_id(wid);
-      wl.alive(w.alive);
-      wl.busy_fraction(w.busy);
-      wl.episodes_done(w.episodes_done);
-      st.workers().push_back(wl);
-    }
+    st.slots() = slots;
+    st.workers() = workers;
+    status_w_.Write(st);
+  }
+  if (sweeps_.empty()) {
+    // No sweep: a status of sweep 0 all the same, so learners and workers can tell a scheduler
+    // that does not hear them, or that they do not hear, from one with nothing to say
+    // (services/common/stale_link.h).
+    msg::SweepStatus st;
+    st.protocol(msg::kProtocolVersion);
+    st.sweep_id(0);
+    st.slots() = slots;
+    st.workers() = workers;
+    st.rejected_summaries(rejected_summaries_);
+    st.rejected_workers(rejected_workers_);
     status_w_.Write(st);
   }
   for (const auto& [lid, l] : learners_) {
@@ -1059,6 +1131,7 @@ void SchedulerService::Impl::PublishStatus(double now) {
 }
 
 Status SchedulerService::Impl::Run(const std::atomic<bool>* stop) {
+  stop_ = stop;
   BTRL_LOG(INFO) << "scheduler: results in " << options_.db << ", DDS domain " << options_.dds.domain_id
                  << ", status in " << options_.status_file;
   while (!(stop != nullptr && stop->load())) {
@@ -1073,6 +1146,7 @@ Status SchedulerService::Impl::Run(const std::atomic<bool>* stop) {
     if (now - last_maintenance_ > 0.1) {
       CheckLiveness(now);
       CheckStalls(now);
+      RelinkIfLonely(now);
       Place(now);
       last_maintenance_ = now;
     } else if (place_due_) {

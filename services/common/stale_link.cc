@@ -1,5 +1,6 @@
 #include "services/common/stale_link.h"
 
+#include <algorithm>
 #include <chrono>
 #include <thread>
 
@@ -10,6 +11,7 @@ namespace btrl::service {
 void StaleLinkWatch::Heard(double now, bool heard_here) {
   std::lock_guard<std::mutex> lock(mu_);
   last_status_ = now;
+  silent_wait_ = kDeafS;
   if (heard_here) {
     unheard_since_ = 0;
   } else if (unheard_since_ == 0) {
@@ -19,29 +21,24 @@ void StaleLinkWatch::Heard(double now, bool heard_here) {
 
 std::optional<std::string> StaleLinkWatch::Check(double now) {
   std::lock_guard<std::mutex> lock(mu_);
-  if (last_status_ != 0) retry_at_ = 0;  // heard again
-  const bool unheard = unheard_since_ != 0 && now - unheard_since_ >= kUnheardS;
-  const bool deaf = last_status_ != 0 && now - last_status_ >= kDeafS;
-  const bool retry = retry_at_ != 0 && now >= retry_at_;
   if (!suspect_.empty()) {
     std::string why = std::move(suspect_);
     suspect_.clear();
     return why;
   }
-  if (!unheard && !deaf && !retry) return std::nullopt;
-  if (retry) {
-    backoff_ *= 2;
-    retry_at_ = backoff_ > 64 ? 0 : now + backoff_;
-  } else {
-    backoff_ = 8;
-    retry_at_ = now + backoff_;
-  }
-  if (unheard) {
+  if (unheard_since_ != 0 && now - unheard_since_ >= kUnheardS) {
     return "the scheduler has not heard this process for " + std::to_string(now - unheard_since_) +
            " s while it published its status";
   }
-  if (deaf) return "no sweep status from the scheduler for " + std::to_string(now - last_status_) + " s";
-  return "still no sweep status since the DDS participant was re-created";
+  if (last_status_ != 0) {
+    if (now - last_status_ < kDeafS) return std::nullopt;
+    return "no sweep status from the scheduler for " + std::to_string(now - last_status_) + " s";
+  }
+  if (created_ == 0 || now - created_ < silent_wait_) return std::nullopt;
+  const double waited = now - created_;
+  silent_wait_ = std::min(2 * silent_wait_, kSilentMaxS);
+  return "no sweep status from any scheduler in the " + std::to_string(waited) +
+         " s since the DDS participant was made (next try after " + std::to_string(silent_wait_) + " s)";
 }
 
 void StaleLinkWatch::Suspect(std::string why) {
@@ -49,10 +46,11 @@ void StaleLinkWatch::Suspect(std::string why) {
   suspect_ = std::move(why);
 }
 
-void StaleLinkWatch::Relinked() {
+void StaleLinkWatch::Relinked(double now) {
   std::lock_guard<std::mutex> lock(mu_);
   unheard_since_ = 0;
   last_status_ = 0;
+  created_ = now;
 }
 
 bool Reconnect(const std::string& who, const std::function<Status()>& connect, const std::function<bool()>& stopping) {

@@ -4,19 +4,22 @@
 // the server and the scheduler drop this process, but this process need not drop them (the
 // server's lease is longer), so it keeps its old matches, never announces its endpoints again,
 // and stays unheard, and deaf to the scheduler, for good (tests/multihost/netns_sweep.sh saw this
-// with 6-10 s outages; a fresh participant on the same host was discovered at once). The signs,
-// seen from the process, come from the scheduler's sweep status (every 0.5 s while a sweep runs):
-//   unheard  it arrives but says the scheduler does not hear this process (a worker listed not
-//            alive, a learner's slots missing) for kUnheardS while the process publishes its status;
-//   deaf     it stops arriving for kDeafS after it did.
-// Then the owner builds a new participant, which is discovered afresh. A participant made while
-// the network is still down may not be discovered when it returns (Fast DDS 2.9, as a client
-// started before its server), so until a sweep status arrives the watch asks again after 8, 16,
-// 32 and 64 s, then waits for one. A false alarm (the last sweep ended, and its status with it)
-// costs those re-creations.
+// with 6-10 s outages; a fresh participant on the same host was discovered at once). On one host
+// the same happened without any outage: after the scheduler was SIGKILLed and restarted, and once
+// at a job's start, no status ever got through (the sweep waited for good; CI, service_e2e and
+// slurm_sweep). The signs, seen from the process, come from the scheduler's sweep status (every
+// 0.5 s, also while it has no sweep):
+//   unheard  it arrives but says the scheduler does not hear this process (a worker not listed or
+//            listed not alive, a learner's slots missing) for kUnheardS;
+//   deaf     it stops arriving for kDeafS after it did;
+//   silent   none has arrived since the participant was made, kDeafS after that, then after 16,
+//            32 and 64 s, then every 64 s: a scheduler that is not there yet costs a re-creation
+//            a minute; one that is there but unreachable is reached as soon as a fresh participant
+//            can reach it.
+// Then the owner builds a new participant, which is discovered afresh.
 //
-// Pure (times are passed in, seconds > 0 on a monotonic clock); thread-safe: Heard() comes from a DDS listener thread, Check() and
-// Relinked() from the owner's loop.
+// Pure (times are passed in, seconds > 0 on a monotonic clock); thread-safe: Heard() comes from a
+// DDS listener thread, Check() and Relinked() from the owner's loop.
 #pragma once
 
 #include <functional>
@@ -35,6 +38,7 @@ class StaleLinkWatch {
   // Longer than the participant lease (5 s): a shorter outage heals by itself, and re-creating the
   // participant then only slows the rejoin (a fresh discovery through the server).
   static constexpr double kDeafS = 8.0;
+  static constexpr double kSilentMaxS = 64.0;
 
   // A sweep status arrived at `now`; `heard_here`: it shows the scheduler hears this process.
   void Heard(double now, bool heard_here);
@@ -42,15 +46,15 @@ class StaleLinkWatch {
   std::optional<std::string> Check(double now);
   // The owner saw a sign of its own (e.g. requests a peer never answers): the next Check() says so.
   void Suspect(std::string why);
-  // The participant was re-created: forget what the old one heard.
-  void Relinked();
+  // A participant was made at `now` (the first one, or a re-creation): forget what an old one heard.
+  void Relinked(double now);
 
  private:
   std::mutex mu_;
   double unheard_since_ = 0;  // when a status first said this process is not heard (0: it does not)
   double last_status_ = 0;    // when a status last arrived on the current participant (0: none yet)
-  double retry_at_ = 0;       // after a re-creation: when to try again if still no status (0: don't)
-  double backoff_ = 0;        // the wait after that one (doubling, up to 64 s)
+  double created_ = 0;        // when the current participant was made (0: not said yet)
+  double silent_wait_ = kDeafS;  // how long a participant that has heard nothing waits (doubling, up to 64 s)
   std::string suspect_;       // Suspect()'s reason, until Check() reports it
 };
 

@@ -221,6 +221,8 @@ Status LearnerService::Impl::Connect(double discovery_timeout_s) {
   Status watch = dds_->MakeReader<msg::SweepStatusPubSubType>(
       topics::kSweepStatus, "status", [this](const msg::SweepStatus& s, const auto&) { OnSweepStatus(s); });
   service::WarnIfUnwatched("learner " + options_.learner_id, watch, relinks_ == 0);
+  // A participant that cannot read the status has no silence to judge.
+  link_watch_.Relinked(watch.ok() ? service::MonotonicSeconds() : 0);
   return Status::Ok();
 }
 
@@ -238,7 +240,6 @@ void LearnerService::Impl::RelinkIfStale() {
                     << ": the DDS link looks stale (a network outage?); re-creating the DDS participant";
   std::unique_lock<std::shared_mutex> lock(dds_mu_);
   ++relinks_;
-  link_watch_.Relinked();
   dds_.reset();  // its listeners are gone before anything else is
   const bool connected = service::Reconnect("learner " + options_.learner_id, [this] {
     Status st = Connect(/*discovery_timeout_s=*/2);
@@ -246,7 +247,6 @@ void LearnerService::Impl::RelinkIfStale() {
     return st;
   }, [this] { return stop_.load(); });
   if (!connected) return;
-  link_watch_.Relinked();
   status_due_.store(true);
 }
 

@@ -10,7 +10,11 @@
 #      timeout naming the domain;
 #   4. max_policy_lag 1: the sweep equals `btrl train --max-policy-lag 1` (2 workers);
 #   5. stop / resume: a stopped sweep stays stopped across a scheduler SIGKILL (nothing runs, the
-#      status says so), resumes on `btrl sweep resume` and ends identical to the fault-free sweep.
+#      status says so), resumes on `btrl sweep resume` and ends identical to the fault-free sweep;
+#   6. a lonely link is re-made: a scheduler with a waiting run that hears no learner or worker
+#      re-creates its DDS participant after 20 s, a learner that hears no scheduler re-creates its
+#      own after 8 s, and the sweep then runs on learner and worker started late, equal to
+#      `btrl train`.
 # Each service uses its own DDS domain (shared memory + loopback only).
 # Usage: service_e2e.sh path/to/btrl
 set -uo pipefail
@@ -208,11 +212,57 @@ if timeout 60 "$BTRL" sweep launch "$T/three.pbtxt" --domain "$d" >/dev/null 2>"
     pass "the resumed sweep ends identical to the fault-free sweep"
   else
     fail "resumed sweep differs: $(diff "$T/clean.csv" "$T/stop.csv" | head -5)"
+    echo "     btrl up's log, last 40 lines:"
+    tail -40 "$T/up-$d.log" | sed 's/^/     | /'
   fi
 else
   fail "stop/resume sweep launch: $(tail -3 "$T/stop.err")"
 fi
 stop_up
+
+# 6. Lonely participants re-create themselves. The scheduler and a sweep first, nobody else; on
+# another domain a learner alone.
+d=$((BASE_DOMAIN + 4))
+"$BTRL" scheduler --db "$T/lonely.db" --domain "$d" >"$T/lonely-scheduler.log" 2>&1 &
+PIDS+=($!)
+SCHED_PID=$!
+"$(dirname "$BTRL")/btrl-ml" learner --slots 1 --id alone/learner --domain $((BASE_DOMAIN + 5)) >"$T/alone.log" 2>&1 &
+PIDS+=($!)
+ALONE_PID=$!
+if timeout 60 "$BTRL" sweep launch "$T/one.pbtxt" --domain "$d" >/dev/null 2>"$T/lonely.err"; then
+  for _ in $(seq 1 60); do grep -q "re-creating the DDS participant" "$T/lonely-scheduler.log" && break; sleep 0.5; done
+  kill -TERM "$ALONE_PID" 2>/dev/null
+  wait "$ALONE_PID" 2>/dev/null
+  if grep -q "no learner or worker heard in the 2[0-9] s since the DDS participant was made, with 1 run(s) waiting" \
+       "$T/lonely-scheduler.log" &&
+     grep -q "no sweep status from any scheduler in the [0-9.]* s since the DDS participant was made" "$T/alone.log"; then
+    pass "lonely: the scheduler re-created its participant after 20 s with a run waiting, a learner alone after 8 s"
+  else
+    fail "lonely: scheduler log: $(grep -i "re-creat" "$T/lonely-scheduler.log" | head -2); learner alone: $(tail -2 "$T/alone.log")"
+  fi
+  "$(dirname "$BTRL")/btrl-ml" learner --slots 2 --id late/learner --domain "$d" >"$T/late-learner.log" 2>&1 &
+  PIDS+=($!)
+  LATE_LEARNER=$!
+  "$BTRL" worker --id late/worker-0 --domain "$d" >"$T/late-worker.log" 2>&1 &
+  PIDS+=($!)
+  LATE_WORKER=$!
+  for _ in $(seq 1 240); do
+    [ "$("$BTRL" sql --db "$T/lonely.db" --format csv "SELECT COUNT(*) FROM runs WHERE status = 'finished'" | tail -1)" = 1 ] && break
+    sleep 0.5
+  done
+  results "$T/lonely.db" >"$T/lonely.csv"
+  if cmp -s "$T/train.csv" "$T/lonely.csv"; then
+    pass "after the re-creation the sweep ran on a learner and worker started late, equal to btrl train"
+  else
+    fail "late learner and worker: $(diff "$T/train.csv" "$T/lonely.csv" | head -3); scheduler: $(tail -5 "$T/lonely-scheduler.log")"
+  fi
+  kill -TERM "$LATE_WORKER" "$LATE_LEARNER" 2>/dev/null
+  wait "$LATE_WORKER" "$LATE_LEARNER" 2>/dev/null
+else
+  fail "lonely sweep launch: $(tail -3 "$T/lonely.err")"
+fi
+kill -TERM "$SCHED_PID" 2>/dev/null
+wait "$SCHED_PID" 2>/dev/null
 
 if [ "$fails" -gt 0 ]; then
   echo "$fails check(s) failed"

@@ -149,6 +149,12 @@ if [ "$state" = COMPLETED ] && [ "$exit_code" = "0:0" ] && [ "$finished" = 10 ] 
   pass "sbatch -N2 btrl-sweep.sbatch: job $job COMPLETED in ${t_clean}s (scheduler on btrl-n0, learner + $((CPUS + 1)) workers on btrl-n1 through srun; DDS-Security, discovery by unicast to the nodes' NodeAddr), 10 runs of the quick sweep, $curve curve points, $evals validation episodes"
 else
   fail "uninterrupted job $job: state $state, exit $exit_code, runs finished $finished, curve $curve, evals $evals: $(tail -5 "$W/job-$job.out" 2>/dev/null)"
+  for f in "$logs/scheduler.log" "$logs/btrl-n1/learner.log" "$logs/btrl-n1/worker-0.log"; do
+    echo "     $f, last 25 lines:"
+    tail -25 "$f" 2>/dev/null | sed 's/^/     | /'
+  done
+  # Not left to hold the cluster (and the checks below) to the test's timeout.
+  case "$state" in RUNNING*|PENDING*|CONFIGURING*) scancel "$job"; wait_job "$job" 60 ;; esac
 fi
 if [ -s "$logs/scheduler.log" ] && [ -s "$logs/btrl-n1/learner.log" ] && [ -s "$logs/node-btrl-n1.log" ] &&
    [ "$(find "$logs/btrl-n1" -name 'worker-*.log' | wc -l)" -eq $((CPUS + 1)) ] && [ ! -e "$logs/btrl-n0" ]; then

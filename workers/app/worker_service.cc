@@ -156,12 +156,14 @@ Status WorkerService::Impl::Connect(double discovery_timeout_s) {
   Status watch = dds_->MakeReader<msg::SweepStatusPubSubType>(
       topics::kSweepStatus, "status", [this](const msg::SweepStatus& s, const auto&) { OnSweepStatus(s); });
   service::WarnIfUnwatched("worker " + options_.worker_id, watch, relinks_ == 0);
+  // A participant that cannot read the status has no silence to judge.
+  link_watch_.Relinked(watch.ok() ? service::MonotonicSeconds() : 0);
   return Status::Ok();
 }
 
 void WorkerService::Impl::OnSweepStatus(const msg::SweepStatus& s) {
   if (s.protocol() != msg::kProtocolVersion) return;
-  bool heard = true;  // a status that does not list this worker says nothing about it
+  bool heard = false;  // the scheduler lists every worker it has heard, alive or not
   for (const msg::WorkerLoad& w : s.workers()) {
     if (w.worker_id().to_string() == options_.worker_id) heard = w.alive();
   }
@@ -182,18 +184,15 @@ void WorkerService::Impl::RelinkIfStale() {
                     << ": the DDS link looks stale (a network outage?); re-creating the DDS participant";
   std::lock_guard<std::mutex> dds_lock(dds_mu_);
   ++relinks_;
-  link_watch_.Relinked();
   // Queued leases stay: the scheduler may still count on them (it hears this worker, or the sign
   // was its own), and a lease it took back only costs an episode whose summary it refuses. (Clearing
   // them lost leases the scheduler held for good: the netns test stalled with both workers idle.)
   dds_.reset();  // its listeners are gone before anything else is
-  const bool connected = service::Reconnect("worker " + options_.worker_id, [this] {
+  (void)service::Reconnect("worker " + options_.worker_id, [this] {
     Status st = Connect(/*discovery_timeout_s=*/2);
     if (!st.ok()) dds_.reset();
     return st;
   }, [this] { return Stopping(); });
-  if (!connected) return;
-  link_watch_.Relinked();
 }
 
 void WorkerService::Impl::OnAssignment(const msg::EpisodeAssignment& a) {
