@@ -19,16 +19,22 @@
 # server cannot join the security handshake). No link is pulled; instead it checks that a client
 # with the operator's certificate reaches the scheduler across the links, that one without a
 # certificate does not, and that without the peers nothing is found (multicast really is off).
+# With --learner-cut the learner's host l loses its link instead (8 s, once the sweep has committed
+# a checkpoint): the scheduler reports the learner lost and sends its runs back to their last
+# checkpoint; the link comes back, the learner is heard again and takes the runs up, and the
+# sweep ends equal to the one-host sweep with every episode committed once.
 # It prints both sweeps' wall times. Namespaces are named per pid and removed on exit, processes
 # are stopped by pid. Exit 77 (CTest's SKIP_RETURN_CODE) where network namespaces are not permitted.
-# DDS domains 65..71 (plain), 72..79 (--secure).
-# Usage: netns_sweep.sh path/to/btrl [--no-fault | --secure]   (--no-fault: no link pulled; for the bench)
+# DDS domains 65..71 (plain), 72..79 (--secure), 59..64 (--learner-cut).
+# Usage: netns_sweep.sh path/to/btrl [--no-fault | --secure | --learner-cut]   (--no-fault: no link pulled; for the bench)
 set -uo pipefail
 BTRL="$1"
 FAULT=1
 SECURE=0
+LCUT=0
 [ "${2:-}" = "--no-fault" ] && FAULT=0
 [ "${2:-}" = "--secure" ] && FAULT=0 && SECURE=1
+[ "${2:-}" = "--learner-cut" ] && FAULT=0 && LCUT=1
 SKIP=77
 T=$(mktemp -d)
 P="btrl$$"                      # namespace prefix, unique per test process
@@ -84,7 +90,7 @@ done
 ip netns add "$P-one" && ALL_NS+=("$P-one") && ip -n "$P-one" link set lo up || { echo "FAIL ip netns add $P-one"; exit 1; }
 SERVER=10.77.0.1:11811
 PEERS=10.77.0.1,10.77.0.2,10.77.0.3,10.77.0.4
-if [ "$SECURE" = 1 ]; then D=$((72 + $$ % 8)); else D=$((65 + $$ % 7)); fi
+if [ "$SECURE" = 1 ]; then D=$((72 + $$ % 8)); elif [ "$LCUT" = 1 ]; then D=$((59 + $$ % 6)); else D=$((65 + $$ % 7)); fi
 
 # ip netns exec "$P-HOST" "${ENV[@]}" CMD: CMD on host HOST with the service environment (exec, so
 # $! is CMD's own pid). sec NAME: the security flags of identity NAME (none without --secure).
@@ -269,9 +275,46 @@ if [ "$FAULT" = 1 ]; then
   back_after=$SECONDS
 fi
 
+if [ "$LCUT" = 1 ]; then
+  # Once a checkpoint of each run is committed (400 episodes each), pull host l's cable for 8 s:
+  # longer than the scheduler's learner timeout (3 s) and the participant lease (5 s).
+  for _ in $(seq 1 900); do
+    [ "$("$BTRL" sql --db "$T/net.db" --format csv "SELECT COUNT(DISTINCT run_id) FROM checkpoints" 2>/dev/null | tail -1)" -ge 2 ] 2>/dev/null && break
+    kill -0 "$LAUNCH" 2>/dev/null || break
+    sleep 0.1
+  done
+  before=$(episodes_of "$T/net.db" hosta/worker)+$(episodes_of "$T/net.db" hostb/worker)
+  ip -n "$SW" link set pl down
+  sleep 8
+  ip -n "$SW" link set pl up
+  up_at=$SECONDS
+  log "host l's link down 8 s, after $before committed episodes (a+b)"
+  if grep -q "learner hostl/learner lost (silent for" "$T/scheduler.log"; then
+    pass "with its link down the learner is lost to the scheduler ('$(grep -o "learner hostl/learner lost.*" "$T/scheduler.log" | head -1)')"
+  else
+    fail "link down did not cut the learner off: $(grep -i "hostl" "$T/scheduler.log" | tail -2)"
+  fi
+  # Back: the scheduler lists the learner again and places runs on it (the only learner).
+  rejoined=""
+  for _ in $(seq 1 600); do
+    kill -0 "$LAUNCH" 2>/dev/null || break
+    if python3 -c "import json,sys; s=json.load(open(sys.argv[1])); sys.exit(0 if any(l['id']=='hostl/learner' for l in s.get('learners', [])) and s['sweeps'][0].get('running', 0) > 0 else 1)" "$T/net.db.status.json" 2>/dev/null; then
+      rejoined=$((SECONDS - up_at))
+      break
+    fi
+    sleep 0.1
+  done
+  relinks=$(grep -c "re-creating the DDS participant" "$T/learner.log")
+  if [ -n "$rejoined" ]; then
+    pass "the learner is heard again and holds runs ${rejoined} s after its link returned ($relinks re-creation(s) of its participant)"
+  else
+    fail "the learner did not take runs again before the sweep ended: learner: $(tail -2 "$T/learner.log" | cut -c1-200)"
+  fi
+fi
+
 if wait "$LAUNCH"; then
   NET_S=$((SECONDS - t0))
-  log "netns sweep (4 hosts$([ "$FAULT" = 1 ] && echo ", one link down 9 s")$([ "$SECURE" = 1 ] && echo ", DDS-Security, unicast peers, no multicast")): ${NET_S} s"
+  log "netns sweep (4 hosts$([ "$FAULT" = 1 ] && echo ", one link down 9 s")$([ "$LCUT" = 1 ] && echo ", the learner's link down 8 s")$([ "$SECURE" = 1 ] && echo ", DDS-Security, unicast peers, no multicast")): ${NET_S} s"
   results "$T/net.db" >"$T/net.csv"
   if [ -s "$T/one.csv" ] && cmp -s "$T/one.csv" "$T/net.csv" && [ "$(wc -l <"$T/net.csv")" -gt 10 ]; then
     pass "the sweep across hosts equals the one-host sweep (curve and validation, $(wc -l <"$T/net.csv") rows)"
