@@ -240,6 +240,9 @@ int TrainCommand(const std::vector<std::string>& args) {
   f.String("flat-time-limit", &flat_time_limit,
            "sac: bootstrap (SPEC.md §2.2: the way-point budget truncates, unseen) | observed (the budget left "
            "is observed and its end is terminal; docs/results.md)");
+  f.Bool("observe-budget", &o.task.bt_budget_observed,
+         "bt-sac on obstacle2d tasks: each AN also observes the way-point budget left (not SPEC.md's "
+         "observation; docs/results.md)");
   f.Bool("one-hot-index", &o.one_hot_index, "bt-sac: observe the AN index one-hot instead of as a scalar");
   f.Int("bo-initial-points", &o.bo_initial_points, "bt-bo: Latin-hypercube points per context before the first GP");
   f.String("format", &format, "stdout format: text | jsonl");
@@ -262,6 +265,9 @@ int TrainCommand(const std::vector<std::string>& args) {
     return Fail("train", "--flat-time-limit is for --method sac (flat SAC), not " + method, 2);
   }
   o.task.flat_budget_observed = flat_time_limit == config::kFlatTimeLimitObserved;
+  if (o.task.bt_budget_observed && method != "bt-sac") {
+    return Fail("train", "--observe-budget is for --method bt-sac (step-based), not " + method, 2);
+  }
   if (auto m = rollout::FindMethod(method);
       m.ok() && (*m)->learner_kind() == rollout::LearnerKind::kBayesianOptimisation) {
     // BT-BO's own defaults: each context evaluated in turn, 200 evaluations per context.

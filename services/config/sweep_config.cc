@@ -199,6 +199,14 @@ Status ValidateSweepConfig(const SweepConfig& raw) {
     }
     if (!flat_sac) return Bad("flat_time_limit", "only method 'sac' (flat SAC) has a time limit to treat");
   }
+  if (c.observe_budget()) {
+    if (c.task() != "obstacle2d" && c.task() != "obstacle2d-forbidden") {
+      return Bad("observe_budget", "only the obstacle2d tasks have a way-point budget to observe, not " + c.task());
+    }
+    if (!seen.contains("bt-sac")) {
+      return Bad("observe_budget", "only method 'bt-sac' (step-based) observes a state; add it to methods or drop the field");
+    }
+  }
   if (c.num_actions_size() > 1 && flat_sac) {
     return Bad("num_actions", "flat SAC (method 'sac') has no K: list a single value with it");
   }

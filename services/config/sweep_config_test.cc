@@ -129,6 +129,10 @@ TEST(SweepConfigTest, EachBadFieldIsNamedWithWhatIsAllowed) {
        "flat_time_limit: only method 'sac' (flat SAC) has a time limit to treat"},
       {"", "task: \"obstacle2d\" methods: \"sac\" num_contexts: 5 flat_time_limit: \"never\"",
        "flat_time_limit: 'never' is not a time limit; allowed: bootstrap, observed"},
+      {"", "task: \"pivoting-sim\" methods: \"bt-sac\" num_contexts: 4 observe_budget: true",
+       "observe_budget: only the obstacle2d tasks have a way-point budget to observe, not pivoting-sim"},
+      {"", "task: \"obstacle2d-forbidden\" methods: \"bt-sac-episode\" num_contexts: 5 observe_budget: true",
+       "observe_budget: only method 'bt-sac' (step-based) observes a state; add it to methods or drop the field"},
   };
   for (const BadCase& c : cases) {
     const std::string text = (c.base != nullptr ? std::string(c.base) : valid) + " " + c.extra;

@@ -20,6 +20,7 @@ StatusOr<TrainOptions> TrainOptionsFor(const config::SweepConfig& c,
   o.task.tree_file = c.tree_file();
   o.task.training_set = c.training_set();
   o.task.flat_budget_observed = c.flat_time_limit() == config::kFlatTimeLimitObserved;
+  o.task.bt_budget_observed = c.observe_budget();
   o.method = spec.method;
   o.num_contexts = spec.num_contexts;
   o.one_hot_index = c.one_hot_index();
@@ -81,6 +82,7 @@ config::SweepConfig SweepConfigFor(const TrainOptions& o, int checkpoint_every) 
   c.set_tree_file(o.task.tree_file);
   if (!o.task.training_set.empty()) c.set_training_set(o.task.training_set);  // unset keeps older fingerprints
   if (o.task.flat_budget_observed) c.set_flat_time_limit(config::kFlatTimeLimitObserved);  // likewise
+  if (o.task.bt_budget_observed) c.set_observe_budget(true);  // likewise
   c.mutable_evaluation()->set_eval_every(o.eval_every);
   c.mutable_evaluation()->set_num_validation(o.num_validation);
   c.mutable_evaluation()->set_validation_seed(o.validation_seed);

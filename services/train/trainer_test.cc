@@ -81,6 +81,25 @@ TEST(TrainerTest, FlatSacWithAnObservedBudgetSeesItAndStaysDeterministic) {
   EXPECT_NE(a.curve.back().mean_return, plain.curve.back().mean_return) << "the option changed nothing";
 }
 
+TEST(TrainerTest, BtSacWithAnObservedBudgetSeesItAndStaysDeterministic) {
+  TrainOptions o = Tiny("bt-sac");
+  o.task.bt_budget_observed = true;
+  auto t = Trainer::Create(o);
+  ASSERT_TRUE(t.ok()) << t.status();
+  EXPECT_EQ((*t)->obs_dim(), 7);  // [h_o, w_o, x_o, i, x, z, budget left]
+  const Result a = RunTiny(o), b = RunTiny(o), plain = RunTiny(Tiny("bt-sac"));
+  ASSERT_FALSE(a.curve.empty());
+  EXPECT_EQ(a.curve.back().mean_return, b.curve.back().mean_return);
+  EXPECT_NE(a.curve.back().mean_return, plain.curve.back().mean_return) << "the option changed nothing";
+  TrainOptions pivot = Tiny("bt-sac");
+  pivot.task.name = "pivoting-sim";
+  pivot.task.bt_budget_observed = true;
+  auto refused = Trainer::Create(pivot);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.status().message().find("no way-point budget to observe"), std::string::npos)
+      << refused.status();
+}
+
 // Records every action request and transition of an episode.
 class CountingPolicy : public rollout::Policy {
  public:

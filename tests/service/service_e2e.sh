@@ -14,7 +14,9 @@
 #   6. a lonely link is re-made: a scheduler with a waiting run that hears no learner or worker
 #      re-creates its DDS participant after 20 s, a learner that hears no scheduler re-creates its
 #      own after 8 s, and the sweep then runs on learner and worker started late, equal to
-#      `btrl train`.
+#      `btrl train`;
+#   7. a sweep with observe_budget (the step-based AN also sees the way-point budget) equals
+#      `btrl train --observe-budget` (K = 5, obstacle2d-forbidden).
 # Each service uses its own DDS domain (shared memory + loopback only).
 # Usage: service_e2e.sh path/to/btrl
 set -uo pipefail
@@ -263,6 +265,27 @@ else
 fi
 kill -TERM "$SCHED_PID" 2>/dev/null
 wait "$SCHED_PID" 2>/dev/null
+
+# 7. observe_budget through the service.
+sed -e 's/^name: "e2e-one"/name: "e2e-budget"\nobserve_budget: true\nnum_actions: [5]/' \
+    -e 's/^task: "obstacle2d"/task: "obstacle2d-forbidden"/' "$T/one.pbtxt" >"$T/budget.pbtxt"
+"$BTRL" train --task obstacle2d-forbidden --K 5 --observe-budget --contexts 3 --seed 4 --episodes 60 --validation 4 \
+  --eval-every 20 --hidden 32,32 --batch-size 32 --learning-starts 20 --progress-every 0 --db "$T/train-budget.db" \
+  >/dev/null 2>"$T/train-budget.err" || fail "btrl train --observe-budget: $(tail -3 "$T/train-budget.err")"
+results "$T/train-budget.db" >"$T/train-budget.csv"
+d=$((BASE_DOMAIN + 6))
+start_up "$d" "$T/budget.db" 1
+if timeout 300 "$BTRL" sweep launch "$T/budget.pbtxt" --wait --domain "$d" >/dev/null 2>"$T/budget.err"; then
+  results "$T/budget.db" >"$T/budget.csv"
+  if [ -s "$T/train-budget.csv" ] && cmp -s "$T/train-budget.csv" "$T/budget.csv"; then
+    pass "observe_budget: the sweep equals btrl train --observe-budget (K = 5, obstacle2d-forbidden)"
+  else
+    fail "observe_budget sweep differs from btrl train: $(diff "$T/train-budget.csv" "$T/budget.csv" | head -5)"
+  fi
+else
+  fail "observe_budget sweep: $(tail -3 "$T/budget.err") $(tail -5 "$T/up-$d.log")"
+fi
+stop_up
 
 if [ "$fails" -gt 0 ]; then
   echo "$fails check(s) failed"

@@ -34,6 +34,9 @@ struct TaskOptions {
   // The flat-SAC environment (NewFlatEnv) observes its way-point budget and ends at it as a
   // terminal, instead of a bootstrapped truncation it cannot see (sim/flat_obstacle2d_env.h).
   bool flat_budget_observed = false;
+  // The BT worlds of the obstacle2d tasks add the way-point budget left to the state a step-based
+  // upper level observes (sim/obstacle2d_world.h).
+  bool bt_budget_observed = false;
 };
 
 // A task's own context lists, for tasks whose variations are a fixed dataset rather than a range

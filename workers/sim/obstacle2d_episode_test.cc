@@ -107,6 +107,26 @@ TEST(Obstacle2dEpisodeTest, APathPastTwoHundredWayPointsTimesOut) {
   EXPECT_NEAR(run.episode_return, expected, 1e-9);  // no completion reward
 }
 
+TEST(Obstacle2dEpisodeTest, AnObservedBudgetIsTheFractionOfWayPointsLeft) {
+  auto task = MakeTask({.name = "obstacle2d-forbidden", .num_actions = 5, .bt_budget_observed = true});
+  ASSERT_TRUE(task.ok()) << task.status();
+  auto world = (*task)->NewWorld();
+  ASSERT_EQ(world->state_dim(), 3);
+  EXPECT_EQ(world->StateNames().back(), "budget_left");
+  auto* w = static_cast<Obstacle2dWorld*>(world.get());
+  ASSERT_TRUE(w->Reset(kContext).ok());
+  float x[3];
+  w->State(x);
+  EXPECT_EQ(x[2], 1.0f);
+  for (int k = 1; k <= 50; ++k) ASSERT_TRUE(w->ExecuteWaypoint({o2d::kStart.x + 0.001 * k, o2d::kStart.z}));
+  w->State(x);
+  EXPECT_FLOAT_EQ(x[0], static_cast<float>(o2d::kStart.x + 0.05));
+  EXPECT_EQ(x[2], 0.75f);
+  auto plain = MakeTask({.name = "obstacle2d-forbidden", .num_actions = 5});
+  ASSERT_TRUE(plain.ok());
+  EXPECT_EQ((*plain)->NewWorld()->state_dim(), 2);  // SPEC.md §2.1's state: x, z
+}
+
 TEST(Obstacle2dEpisodeTest, EnteringTheForbiddenBandFailsTheForbiddenVariant) {
   // Band above the obstacle: x in [0.4, 0.5], z in (0.2, 0.3]. Climb to z = 0.25, then go right.
   const std::vector<double> theta{0.305, 0.2, 0.3, 0.0, 0.2, -0.2, 0.1, 0.0};

@@ -4,7 +4,7 @@ namespace btrl::sim {
 
 namespace o2d = tasks::obstacle2d;
 
-Obstacle2dWorld::Obstacle2dWorld() = default;
+Obstacle2dWorld::Obstacle2dWorld(bool budget_observed) : budget_observed_(budget_observed) {}
 
 Status Obstacle2dWorld::Reset(const tasks::Context& c) {
   BTRL_RETURN_IF_ERROR(o2d::Space().Validate(c));
@@ -57,6 +57,7 @@ rollout::TraceTable Obstacle2dWorld::Trace() const {
 void Obstacle2dWorld::State(std::span<float> x) const {
   x[0] = static_cast<float>(position_.x);
   x[1] = static_cast<float>(position_.z);
+  if (budget_observed_) x[2] = static_cast<float>(o2d::kMaxSteps - steps_) / o2d::kMaxSteps;
 }
 
 double Obstacle2dWorld::TakeReward() {

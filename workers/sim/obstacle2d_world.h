@@ -27,7 +27,9 @@ class Obstacle2dWorld final : public rollout::EpisodeWorld {
   // Simulated time per tick: one way-point per 10 ms (1 m/s at 0.01 m spacing).
   static constexpr int64_t kTickMicros = 10000;
 
-  Obstacle2dWorld();
+  // budget_observed: State() also gives the way-point budget left, (200 - way-points) / 200
+  // (sweep config observe_budget; SPEC.md §2.1's state is x, z).
+  explicit Obstacle2dWorld(bool budget_observed = false);
 
   // Starts an episode in context c = [h_o, w_o, x_o]; an out-of-range context is an error and
   // leaves the world as it was.
@@ -55,9 +57,12 @@ class Obstacle2dWorld final : public rollout::EpisodeWorld {
 
   // EpisodeWorld.
   const tasks::Context& context() const override { return context_; }
-  int state_dim() const override { return 2; }
+  int state_dim() const override { return budget_observed_ ? 3 : 2; }
   void State(std::span<float> x) const override;
-  std::vector<std::string> StateNames() const override { return {"x", "z"}; }
+  std::vector<std::string> StateNames() const override {
+    if (budget_observed_) return {"x", "z", "budget_left"};
+    return {"x", "z"};
+  }
   void RecordTrace(bool on) override { record_trace_ = on; }
   // Columns x, z, d (distance to the obstacle), reward (r_g + r_c) per way-point.
   rollout::TraceTable Trace() const override;
@@ -71,6 +76,7 @@ class Obstacle2dWorld final : public rollout::EpisodeWorld {
  private:
   void AddReward(double r);
 
+  bool budget_observed_ = false;
   ObstacleScene scene_;
   tasks::Context context_;
   tasks::obstacle2d::Obstacle obstacle_{};

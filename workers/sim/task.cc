@@ -18,11 +18,12 @@ namespace {
 class Obstacle2dTask final : public rollout::Task {
  public:
   Obstacle2dTask(std::string name, std::shared_ptr<const bt::Tree> tree, std::string source,
-                 bool flat_budget_observed)
+                 bool flat_budget_observed, bool bt_budget_observed)
       : name_(std::move(name)),
         tree_(std::move(tree)),
         source_(std::move(source)),
-        flat_budget_observed_(flat_budget_observed) {}
+        flat_budget_observed_(flat_budget_observed),
+        bt_budget_observed_(bt_budget_observed) {}
 
   const std::string& name() const override { return name_; }
   const tasks::ContextSpace& context_space() const override { return tasks::obstacle2d::Space(); }
@@ -30,7 +31,7 @@ class Obstacle2dTask final : public rollout::Task {
   const bt::Tree& tree() const override { return *tree_; }
   const std::string& tree_source() const override { return source_; }
   std::unique_ptr<rollout::EpisodeWorld> NewWorld() const override {
-    return std::make_unique<Obstacle2dWorld>();
+    return std::make_unique<Obstacle2dWorld>(bt_budget_observed_);
   }
   StatusOr<std::unique_ptr<rollout::FlatEnv>> NewFlatEnv() const override {
     if (name_ != "obstacle2d") return rollout::Task::NewFlatEnv();  // SPEC.md §2.2 defines one
@@ -42,6 +43,7 @@ class Obstacle2dTask final : public rollout::Task {
   std::shared_ptr<const bt::Tree> tree_;
   std::string source_;
   bool flat_budget_observed_;
+  bool bt_budget_observed_;
 };
 
 class PivotingTask final : public rollout::Task {
@@ -115,7 +117,7 @@ StatusOr<std::unique_ptr<rollout::Task>> MakeObstacle2d(const rollout::TaskOptio
                                 options.name + " has none");
   }
   return std::unique_ptr<rollout::Task>(
-      new Obstacle2dTask(options.name, tree, source, options.flat_budget_observed));
+      new Obstacle2dTask(options.name, tree, source, options.flat_budget_observed, options.bt_budget_observed));
 }
 
 StatusOr<std::unique_ptr<rollout::Task>> MakePivotingWith(
@@ -123,6 +125,9 @@ StatusOr<std::unique_ptr<rollout::Task>> MakePivotingWith(
   if (options.num_actions != 3) {
     return InvalidArgumentError(options.name + " has K = 3 parameterized motions, got " +
                                 std::to_string(options.num_actions));
+  }
+  if (options.bt_budget_observed || options.flat_budget_observed) {
+    return InvalidArgumentError(options.name + " has no way-point budget to observe");
   }
   rollout::FixedContexts contexts;
   contexts.training_set = options.training_set.empty() ? "pi_i" : options.training_set;
