@@ -1013,6 +1013,7 @@ void SchedulerService::Impl::PublishStatus(double now) {
   file.set_scheduler_pid(getpid());
   std::vector<msg::SlotLoad> slots;
   for (const auto& [lid, l] : learners_) {
+    if (slots.size() == topics::kStatusMaxSlots) break;  // past the bound the sample would not be sent
     msg::SlotLoad& sl = slots.emplace_back();
     sl.learner_id(lid);
     sl.slots(l.slots);
@@ -1022,6 +1023,7 @@ void SchedulerService::Impl::PublishStatus(double now) {
   }
   std::vector<msg::WorkerLoad> workers;
   for (const auto& [wid, w] : workers_) {
+    if (workers.size() == topics::kStatusMaxWorkers) break;
     msg::WorkerLoad& wl = workers.emplace_back();
     wl.worker_id(wid);
     wl.alive(w.alive);

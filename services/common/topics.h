@@ -19,6 +19,11 @@ inline constexpr const char* kSweepRequest = "rt/btrl/sweep/request";          /
 inline constexpr const char* kSweepReply = "rt/btrl/sweep/reply";              // control
 inline constexpr const char* kSweepStatus = "rt/btrl/sweep/status";            // status
 
+// The SweepStatus lists' bounds (idl/dds/btrl.idl): the scheduler lists at most this many learners'
+// slots and workers; a learner or worker missing from a full list cannot tell it is not heard.
+inline constexpr size_t kStatusMaxSlots = 256;
+inline constexpr size_t kStatusMaxWorkers = 1024;
+
 // Bytes of payload per CheckpointChunk (the IDL bound).
 inline constexpr size_t kChunkBytes = 262144;
 

@@ -228,7 +228,8 @@ Status LearnerService::Impl::Connect(double discovery_timeout_s) {
 
 void LearnerService::Impl::OnSweepStatus(const msg::SweepStatus& s) {
   if (s.protocol() != msg::kProtocolVersion) return;
-  bool heard = false;  // the scheduler lists the slots of every learner it hears
+  // The scheduler lists the slots of every learner it hears, up to the list's bound.
+  bool heard = s.slots().size() >= topics::kStatusMaxSlots;
   for (const msg::SlotLoad& l : s.slots()) heard |= l.learner_id().to_string() == options_.learner_id;
   link_watch_.Heard(service::MonotonicSeconds(), heard);
 }

@@ -163,7 +163,8 @@ Status WorkerService::Impl::Connect(double discovery_timeout_s) {
 
 void WorkerService::Impl::OnSweepStatus(const msg::SweepStatus& s) {
   if (s.protocol() != msg::kProtocolVersion) return;
-  bool heard = false;  // the scheduler lists every worker it has heard, alive or not
+  // The scheduler lists every worker it has heard, alive or not, up to the list's bound.
+  bool heard = s.workers().size() >= topics::kStatusMaxWorkers;
   for (const msg::WorkerLoad& w : s.workers()) {
     if (w.worker_id().to_string() == options_.worker_id) heard = w.alive();
   }
