@@ -102,6 +102,13 @@ class WorkerService::Impl {
   // worker fail the same episode 5 times, the run failing, while the other worker was served).
   int unanswered_calls_ = 0;
   static constexpr int kUnansweredRelink = 2;
+  // Whether a learner's action reader is matched; if none has been for kUnmatchedRelinkS while
+  // leases wait, tells link_watch_ (a worker the scheduler hears, and that hears it, but whose
+  // pair with the learner never formed: slurm_sweep saw one fail every lease on "no learner
+  // reader matched" for minutes, with DDS-Security on).
+  bool LearnerMatched(double now);
+  double unmatched_since_ = 0;
+  static constexpr double kUnmatchedRelinkS = 10.0;
 
   std::mutex mu_;
   std::condition_variable cv_;
@@ -194,6 +201,20 @@ void WorkerService::Impl::RelinkIfStale() {
     if (!st.ok()) dds_.reset();
     return st;
   }, [this] { return Stopping(); });
+}
+
+bool WorkerService::Impl::LearnerMatched(double now) {
+  if (request_w_.matched() > 0) {
+    unmatched_since_ = 0;
+    return true;
+  }
+  if (unmatched_since_ == 0) unmatched_since_ = now;
+  if (now - unmatched_since_ >= kUnmatchedRelinkS) {
+    link_watch_.Suspect("leases wait and no learner has matched this worker's action requests for " +
+                        std::to_string(static_cast<int>(now - unmatched_since_)) + " s");
+    unmatched_since_ = 0;
+  }
+  return false;
 }
 
 void WorkerService::Impl::OnAssignment(const msg::EpisodeAssignment& a) {
@@ -505,6 +526,14 @@ Status WorkerService::Impl::Run(const std::atomic<bool>* stop) {
         busy_window_start_ = now;
       }
       if (queue_.empty()) continue;
+      if (!LearnerMatched(now)) {
+        // A lease waits, so its learner is up, but no learner reads this worker's requests: keep
+        // the lease queued (not failed: that would count against the run) until one matches, or
+        // until RelinkIfStale re-creates the participant (Suspect, kUnmatchedRelinkS).
+        lock.unlock();
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        continue;
+      }
       a = queue_.front();
       queue_.pop_front();
       current_lease_ = a.lease_id();
