@@ -26,6 +26,7 @@
 #include "scheduler/records/sweep_records.h"
 #include "services/common/checkpoint_chunks.h"
 #include "services/common/process.h"
+#include "services/common/stale_link.h"
 #include "services/common/topics.h"
 #include "services/config/run_spec.h"
 #include "services/config/sweep_config.h"
@@ -140,6 +141,10 @@ class SchedulerService::Impl {
   // their side). Tries kLonelyS after the participant was made, then after 40, 80, 160 s, then
   // every 160 s; a learner or worker that does not exist yet costs a re-creation every few minutes.
   void RelinkIfLonely(double now);
+  void HeardPeer() {
+    heard_since_connect_ = true;
+    lonely_wait_ = kLonelyS;
+  }
   static constexpr double kLonelyS = 20.0;
   static constexpr double kLonelyMaxS = 160.0;
   void Push(Message m) {
@@ -426,8 +431,7 @@ void SchedulerService::Impl::Handle(const msg::SweepRequest& r) {
 
 void SchedulerService::Impl::Handle(const msg::WorkerStatus& s) {
   if (s.protocol() != msg::kProtocolVersion) return;
-  heard_since_connect_ = true;
-  lonely_wait_ = kLonelyS;
+  HeardPeer();
   const double now = service::MonotonicSeconds();
   auto it = workers_.find(s.worker_id().to_string());
   if (banned_.contains(s.incarnation())) {
@@ -475,8 +479,7 @@ void SchedulerService::Impl::Handle(const msg::WorkerStatus& s) {
 
 void SchedulerService::Impl::Handle(const msg::LearnerStatus& s) {
   if (s.protocol() != msg::kProtocolVersion) return;
-  heard_since_connect_ = true;
-  lonely_wait_ = kLonelyS;
+  HeardPeer();
   auto it = learners_.find(s.learner_id().to_string());
   if (it != learners_.end() && it->second.incarnation != s.incarnation()) {
     LoseLearner(s.learner_id().to_string(), "it restarted");
@@ -683,13 +686,11 @@ void SchedulerService::Impl::RelinkIfLonely(double now) {
                     << static_cast<int>(std::min(2 * lonely_wait_, kLonelyMaxS)) << " s)";
   lonely_wait_ = std::min(2 * lonely_wait_, kLonelyMaxS);
   Disconnect();  // the old listeners are gone before the new participant is made
-  while (!(stop_ != nullptr && stop_->load())) {
+  (void)service::Reconnect("scheduler", [this] {
     Status st = Connect();
-    if (st.ok()) return;
-    Disconnect();
-    BTRL_LOG(WARNING) << "scheduler: re-creating the DDS participant failed: " << st.message() << "; retrying in 1 s";
-    std::this_thread::sleep_for(std::chrono::seconds(1));
-  }
+    if (!st.ok()) Disconnect();
+    return st;
+  }, [this] { return stop_ != nullptr && stop_->load(); });
 }
 
 void SchedulerService::Impl::Disconnect() {
@@ -1011,7 +1012,12 @@ void SchedulerService::Impl::PublishStatus(double now) {
   status::ServiceStatus file;
   file.set_unix_time(static_cast<double>(service::WallNanos()) * 1e-9);
   file.set_scheduler_pid(getpid());
-  std::vector<msg::SlotLoad> slots;
+  // What every sweep's status carries, and all a status of no sweep (sweep 0) says.
+  msg::SweepStatus common;
+  common.protocol(msg::kProtocolVersion);
+  common.rejected_summaries(rejected_summaries_);
+  common.rejected_workers(rejected_workers_);
+  std::vector<msg::SlotLoad>& slots = common.slots();
   for (const auto& [lid, l] : learners_) {
     if (slots.size() == topics::kStatusMaxSlots) break;  // past the bound the sample would not be sent
     msg::SlotLoad& sl = slots.emplace_back();
@@ -1021,7 +1027,7 @@ void SchedulerService::Impl::PublishStatus(double now) {
     sl.gradient_steps_per_s(l.steps_per_s);
     sl.busy_fraction(l.busy);
   }
-  std::vector<msg::WorkerLoad> workers;
+  std::vector<msg::WorkerLoad>& workers = common.workers();
   for (const auto& [wid, w] : workers_) {
     if (workers.size() == topics::kStatusMaxWorkers) break;
     msg::WorkerLoad& wl = workers.emplace_back();
@@ -1031,8 +1037,7 @@ void SchedulerService::Impl::PublishStatus(double now) {
     wl.episodes_done(w.episodes_done);
   }
   for (auto& [sid, s] : sweeps_) {
-    msg::SweepStatus st;
-    st.protocol(msg::kProtocolVersion);
+    msg::SweepStatus st = common;
     st.sweep_id(sid);
     st.name(s.name.substr(0, 255));
     int pending = 0, running = 0, done = 0, failed = 0;
@@ -1069,8 +1074,6 @@ void SchedulerService::Impl::PublishStatus(double now) {
     st.episodes_per_s(eps);
     st.eta_s(eta);
     st.wall_s(now - s.started);
-    st.rejected_summaries(rejected_summaries_);
-    st.rejected_workers(rejected_workers_);
     status::SweepProgress* p = file.add_sweeps();
     p->set_id(static_cast<int32_t>(sid));
     p->set_name(s.name);
@@ -1085,22 +1088,13 @@ void SchedulerService::Impl::PublishStatus(double now) {
     p->set_episodes_per_s(eps);
     p->set_eta_s(eta);
     p->set_wall_s(now - s.started);
-    st.slots() = slots;
-    st.workers() = workers;
     status_w_.Write(st);
   }
   if (sweeps_.empty()) {
     // No sweep: a status of sweep 0 all the same, so learners and workers can tell a scheduler
     // that does not hear them, or that they do not hear, from one with nothing to say
     // (services/common/stale_link.h).
-    msg::SweepStatus st;
-    st.protocol(msg::kProtocolVersion);
-    st.sweep_id(0);
-    st.slots() = slots;
-    st.workers() = workers;
-    st.rejected_summaries(rejected_summaries_);
-    st.rejected_workers(rejected_workers_);
-    status_w_.Write(st);
+    status_w_.Write(common);  // sweep_id 0
   }
   for (const auto& [lid, l] : learners_) {
     status::LearnerLoad* p = file.add_learners();
