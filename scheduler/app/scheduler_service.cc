@@ -5,6 +5,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
+#include <algorithm>
 #include <deque>
 #include <fstream>
 #include <map>
@@ -21,8 +22,7 @@
 #include "idl/checkpoint.pb.h"
 #include "idl/service_status.pb.h"
 #include "idl/dds/btrlPubSubTypes.h"
-#include "scheduler/policy/placement.h"
-#include "scheduler/policy/run_progress.h"
+#include "scheduler/policy/placement_policy.h"
 #include "scheduler/records/sweep_records.h"
 #include "services/common/checkpoint_chunks.h"
 #include "services/common/process.h"
@@ -53,6 +53,9 @@ msg::EpisodeMode ModeOf(WorkKind k) {
   }
 }
 
+// A run as the service sees it. Its placement and its progress between checkpoints live in the
+// PlacementPolicy while it is kActive; a run of a stopped sweep is out of the policy (kStopped) and
+// goes back in from its last committed checkpoint when the sweep resumes.
 struct RunState {
   int64_t id = 0, sweep_id = 0;
   config::RunSpec spec;
@@ -60,11 +63,8 @@ struct RunState {
   std::string cell;  // serialised one-cell SweepConfig
   int checkpoint_every = 100;
   train::RunSetup setup;
-  std::unique_ptr<RunProgress> progress;
-  enum Phase { kPending, kPlaced, kDone, kFailed } phase = kPending;
-  std::string learner;
-  uint64_t epoch = 0;
-  bool ready = false;
+  RunShape shape;
+  enum Phase { kActive, kStopped, kDone, kFailed } phase = kActive;
   bool started = false;
   std::map<int64_t, dds::ChunkAssembly> chunks;  // by episodes_done
   std::map<WorkItem, int> failures;
@@ -79,46 +79,50 @@ struct SweepState {
   int64_t id = 0;
   std::string name;
   bool stopped = false;
+  bool finished = false;
   std::vector<int64_t> runs;
   double started = 0;
-  int64_t episodes_total = 0;
   std::deque<std::pair<double, int64_t>> rate;  // (time, training episodes done) samples
 };
 
 struct WorkerState {
   uint64_t incarnation = 0;
   double last_seen = 0;
-  uint64_t lease = 0;
   uint64_t episodes_done = 0;
   double busy = 0;
   bool alive = true;
+  bool registered = false;         // in the placement policy (alive and serving some task)
   bool hardware = false;           // a robot: only the hardware tasks it announces
-  std::set<std::string> tasks;     // announced; empty: any simulated task (an older worker)
+  std::vector<std::string> pools;  // the tasks it serves, as registered
 };
 
-// Whether worker `w` may run an episode of `task`: a hardware task (pivoting-hw) only on a hardware
-// worker announcing it, a simulated task only on a simulation worker that has it.
-bool Serves(const WorkerState& w, const std::string& task) {
-  if (sim::IsHardwareTask(task)) return w.hardware && w.tasks.contains(task);
-  return !w.hardware && (w.tasks.empty() || w.tasks.contains(task));
+// The tasks (placement pools) worker status `s` may run: a hardware worker only the hardware tasks
+// it announces, a simulation worker the simulated tasks it announces (all of this build's, for a
+// worker that announces none). A simulation worker claiming a hardware task does not get it.
+std::vector<std::string> PoolsOf(const msg::WorkerStatus& s) {
+  std::vector<std::string> pools;
+  for (const auto& t : s.tasks()) {
+    if (sim::IsHardwareTask(t.to_string()) == s.hardware()) pools.push_back(t.to_string());
+  }
+  if (pools.empty() && s.tasks().empty() && !s.hardware()) {
+    for (const std::string& t : sim::SimTasks().names()) {
+      if (!sim::IsHardwareTask(t)) pools.push_back(t);
+    }
+  }
+  std::sort(pools.begin(), pools.end());
+  return pools;
 }
 
 struct LearnerView {
   uint64_t incarnation = 0;
   double last_seen = 0;
   int slots = 0;
+  bool registered = false;  // in the placement policy
   double steps_per_s = 0;
   double busy = 0;
   std::map<int64_t, uint64_t> hosted;  // run -> epoch, as it reports
   std::map<int64_t, int64_t> hosted_done;  // run -> training episodes done there, as it reports
   std::map<std::pair<int64_t, uint64_t>, double> drops_sent;  // stale (run, epoch) -> when its drop went
-};
-
-struct Lease {
-  int64_t run = 0;
-  WorkItem item;
-  std::string worker;
-  double sent = 0;
 };
 
 }  // namespace
@@ -161,10 +165,14 @@ class SchedulerService::Impl {
   StatusOr<int64_t> Launch(const std::string& text, const std::string& source);
   Status LoadUnfinished();
   Status AddRun(int64_t sweep_id, int64_t run_id, const config::RunSpec& spec, const config::SweepConfig& config);
+  // Puts run `r` into the placement policy from its newest committed checkpoint, dropping anything
+  // the database holds after it.
+  Status ResumeProgress(RunState& r);
   void CheckLiveness(double now);
   // Tells learner `id` to drop each run it reports that is not placed there at that epoch (any
   // more): a learner the scheduler gave up on (silent past its timeout) keeps its runs until then.
   void DropStaleRuns(const std::string& id, LearnerView& l);
+  void SendDrop(const std::string& learner, int64_t run, uint64_t epoch);
   // Logs a placed run whose training has not moved for kStallS: what the scheduler has out, and
   // how far its learner says it is (a disagreement between the two shows there).
   void CheckStalls(double now);
@@ -172,20 +180,29 @@ class SchedulerService::Impl {
   // A live worker whose status does not show the lease it was sent this long ago never got it.
   static constexpr double kLeaseUnseenS = 3.0;
   void LoseLearner(const std::string& id, const std::string& why);
-  void Unplace(RunState& r, bool rewind = true);
-  void Place(double now);
-  Status SendPlacement(RunState& r);
-  void Assign(double now);
-  void CancelAheadOfLost();
-  void CancelLease(uint64_t lease_id, bool send);
-  void CommitReady();
+  // Takes an active run out of the policy (its sweep stopped, or it failed): its leases are
+  // cancelled and its learner told to drop it.
+  void Withdraw(RunState& r);
+  // Carries out the policy's decisions: placements to learners, leases to workers.
+  void Apply(const Decisions& d);
+  Status SendPlacement(RunState& r, const PlaceDecision& p);
+  void SendAssignment(const Lease& l);
+  // Tells the workers of `ended` leases to stop them, but for the first `silent` ones (their worker
+  // knows already, or is a process that is gone).
+  void CancelAtWorkers(const std::vector<Lease>& ended, size_t silent = 0);
+  void CancelLease(uint64_t lease_id) { CancelAtWorkers(policy_.FailLease(lease_id).leases); }
+  // Writes what a result or checkpoint settled: commits, a finished run.
+  void Settle(RunState& r, Settlement s);
   Status CommitOne(RunState& r, Commit c);
   void FailRun(RunState& r, const std::string& why);
+  void FinishSweepIfDone(int64_t sweep_id);
   void PublishStatus(double now);
-  Status ResumeProgress(RunState& r);
 
   SchedulerOptions options_;
   uint64_t incarnation_ = service::NewIncarnation();
+  // Lease ids carry the incarnation in their high bits: a summary for a lease of an earlier
+  // scheduler never matches one of this one.
+  PlacementPolicy policy_{PolicyOptions{.lease_id_salt = incarnation_ << 32}};
   std::unique_ptr<storage::ResultStore> store_;
   std::unique_ptr<dds::Participant> dds_;
   dds::Writer<msg::EpisodeAssignment> assign_w_;
@@ -202,10 +219,6 @@ class SchedulerService::Impl {
   std::map<int64_t, RunState> runs_;
   std::map<std::string, WorkerState> workers_;
   std::map<std::string, LearnerView> learners_;
-  std::map<uint64_t, Lease> leases_;
-  uint64_t next_lease_ = 1;
-  uint64_t next_epoch_ = 1;
-  size_t rr_ = 0;
   uint64_t rejected_summaries_ = 0, rejected_workers_ = 0;
   std::map<std::pair<std::string, uint64_t>, msg::SweepReply> replies_;
   std::set<uint64_t> banned_;  // worker incarnations refused for claiming a taken id
@@ -214,8 +227,6 @@ class SchedulerService::Impl {
   bool heard_since_connect_ = false;  // a learner or worker status arrived on it
   double lonely_wait_ = kLonelyS;
   const std::atomic<bool>* stop_ = nullptr;  // Run()'s
-  bool place_due_ = false;
-  bool train_lost_ = false;  // a training lease went back since the last Assign (see CancelAheadOfLost)  // a slot came free: place before the next maintenance period
 };
 
 SchedulerService::SchedulerService(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -268,6 +279,7 @@ Status SchedulerService::Impl::Connect() {
   return Status::Ok();
 }
 
+
 Status SchedulerService::Impl::AddRun(int64_t sweep_id, int64_t run_id, const config::RunSpec& spec,
                                       const config::SweepConfig& config) {
   RunState r;
@@ -280,14 +292,21 @@ Status SchedulerService::Impl::AddRun(int64_t sweep_id, int64_t run_id, const co
   BTRL_ASSIGN_OR_RETURN(r.setup, train::BuildRunSetup(r.options));
   BTRL_RETURN_IF_ERROR(store_->SetContexts(run_id, storage::ContextSetKind::kTraining, r.setup.plan.training));
   BTRL_RETURN_IF_ERROR(store_->SetContexts(run_id, storage::ContextSetKind::kValidation, r.setup.plan.validation));
+  // The plan's sizes, not the options': a task with a dataset (pivoting) validates on its own list
+  // (16 boxes) whatever num_validation says, and an item past the plan's list has no context.
+  r.shape = {r.options.episodes, r.options.eval_every, static_cast<int>(r.setup.plan.training.size()),
+             static_cast<int>(r.setup.plan.validation.size()), options_.train_window};
+  SweepState& sweep = sweeps_[sweep_id];
   auto [it, inserted] = runs_.emplace(run_id, std::move(r));
-  BTRL_RETURN_IF_ERROR(ResumeProgress(it->second));
-  sweeps_[sweep_id].runs.push_back(run_id);
-  sweeps_[sweep_id].episodes_total += it->second.options.episodes;
+  if (sweep.stopped) {
+    it->second.phase = RunState::kStopped;  // it goes into the policy when the sweep resumes
+  } else {
+    BTRL_RETURN_IF_ERROR(ResumeProgress(it->second));
+  }
+  sweep.runs.push_back(run_id);
   return Status::Ok();
 }
 
-// (Re)starts a run's bookkeeping from its newest committed checkpoint, dropping anything after it.
 Status SchedulerService::Impl::ResumeProgress(RunState& r) {
   BTRL_ASSIGN_OR_RETURN(auto stored, store_->LatestCheckpoint(r.id));
   int64_t committed = 0;
@@ -302,11 +321,8 @@ Status SchedulerService::Impl::ResumeProgress(RunState& r) {
     for (const auto& p : c.curve()) curve.push_back({p.episode(), p.mean_return(), p.collisions(), p.successes()});
   }
   BTRL_RETURN_IF_ERROR(store_->DiscardAfter(r.id, static_cast<int>(committed)));
-  // The plan's sizes, not the options': a task with a dataset (pivoting) validates on its own list
-  // (16 boxes) whatever num_validation says, and an item past the plan's list has no context.
-  RunShape shape{r.options.episodes, r.options.eval_every, static_cast<int>(r.setup.plan.training.size()),
-                 static_cast<int>(r.setup.plan.validation.size()), options_.train_window};
-  r.progress = std::make_unique<RunProgress>(shape, committed, std::move(curve));
+  BTRL_RETURN_IF_ERROR(policy_.AddRun(r.id, r.shape, committed, std::move(curve), r.options.task.name));
+  r.phase = RunState::kActive;
   r.chunks.clear();
   return Status::Ok();
 }
@@ -345,6 +361,7 @@ Status SchedulerService::Impl::LoadUnfinished() {
         BTRL_LOG(WARNING) << "scheduler: run " << ri.id << " cannot resume: " << st;
       }
     }
+    FinishSweepIfDone(sw.id);  // every run ended before the last scheduler could say so
     BTRL_LOG(INFO) << "scheduler: sweep " << sw.id << " (" << sw.name << ") "
                    << (s.stopped ? "is stopped (since " + sw.stopped_at + "; `btrl sweep resume` continues it)"
                                  : "resumes")
@@ -387,6 +404,7 @@ void SchedulerService::Impl::Reply(const msg::SweepRequest& r, msg::ReplyCode co
   replies_[{r.client_id().to_string(), r.request_id()}] = rep;
 }
 
+
 void SchedulerService::Impl::Handle(const msg::SweepRequest& r) {
   // Clients resend until they hear back (the reply may beat discovery); answer a resend with the
   // same reply instead of acting twice.
@@ -415,10 +433,13 @@ void SchedulerService::Impl::Handle(const msg::SweepRequest& r) {
         return Reply(r, msg::REPLY_REJECTED, "cannot record the " + std::string(stop ? "stop" : "resume") + ": " + st.message(), 0);
       }
       it->second.stopped = stop;
-      if (stop) {
-        for (int64_t id : it->second.runs) {
-          RunState& run = runs_[id];
-          if (run.phase == RunState::kPlaced) Unplace(run);
+      for (int64_t id : it->second.runs) {
+        RunState& run = runs_[id];
+        if (stop && run.phase == RunState::kActive) {
+          Withdraw(run);
+          run.phase = RunState::kStopped;
+        } else if (!stop && run.phase == RunState::kStopped) {
+          if (Status st = ResumeProgress(run); !st.ok()) FailRun(run, "resuming: " + st.message());
         }
       }
       return Reply(r, msg::REPLY_OK, std::string("sweep ") + std::to_string(r.sweep_id()) + (stop ? " stopped" : " resumed"),
@@ -429,11 +450,13 @@ void SchedulerService::Impl::Handle(const msg::SweepRequest& r) {
   }
 }
 
+
 void SchedulerService::Impl::Handle(const msg::WorkerStatus& s) {
   if (s.protocol() != msg::kProtocolVersion) return;
   HeardPeer();
   const double now = service::MonotonicSeconds();
-  auto it = workers_.find(s.worker_id().to_string());
+  const std::string id = s.worker_id().to_string();
+  auto it = workers_.find(id);
   if (banned_.contains(s.incarnation())) {
     ++rejected_workers_;
     return;
@@ -444,52 +467,76 @@ void SchedulerService::Impl::Handle(const msg::WorkerStatus& s) {
     // restarted comes back with a fresh incarnation once the old one has gone silent).
     ++rejected_workers_;
     banned_.insert(s.incarnation());
-    BTRL_LOG(WARNING) << "scheduler: refusing worker '" << s.worker_id().to_string() << "' (pid " << s.pid() << " on " << s.host().to_string()
+    BTRL_LOG(WARNING) << "scheduler: refusing worker '" << id << "' (pid " << s.pid() << " on " << s.host().to_string()
                       << "): the id is held by a live worker";
     return;
   }
-  WorkerState& w = workers_[s.worker_id().to_string()];
+  WorkerState& w = workers_[id];
+  const std::vector<std::string> pools = PoolsOf(s);
   if (w.incarnation != s.incarnation()) {
-    if (w.lease != 0) CancelLease(w.lease, false);
+    // A new process under this id: the old one's lease is gone with it (nothing to tell it).
+    if (w.registered) CancelAtWorkers(policy_.LoseWorker(id).leases, 1);
     w = WorkerState{};
     w.incarnation = s.incarnation();
-    (void)store_->RecordWorker(s.worker_id().to_string(), s.host().to_string(), s.pid());
+    (void)store_->RecordWorker(id, s.host().to_string(), s.pid());
+    if (pools.empty()) {
+      BTRL_LOG(WARNING) << "scheduler: worker " << id << " on " << s.host().to_string() << " serves no task it may run ("
+                        << (s.hardware() ? "a hardware worker announcing no hardware task" : "a simulation worker announcing only hardware tasks")
+                        << "); it gets no episodes";
+    }
+  } else if (w.registered && pools != w.pools) {
+    BTRL_LOG(INFO) << "scheduler: worker " << id << " now announces other tasks; registering it again";
+    CancelAtWorkers(policy_.LoseWorker(id).leases);
+    w.registered = false;
   }
   w.last_seen = now;
   w.alive = true;
-  if (w.lease != 0 && s.lease_id() != w.lease) {
+  w.hardware = s.hardware();
+  w.episodes_done = s.episodes_done();
+  w.busy = s.busy_fraction();
+  if (!w.registered && !pools.empty()) {
+    if (Status st = policy_.AddWorker(id, s.host().to_string(), pools); !st.ok()) {
+      ++rejected_workers_;
+      BTRL_LOG(WARNING) << "scheduler: worker " << id << " not taken: " << st;
+      return;
+    }
+    w.registered = true;
+    w.pools = pools;
+  }
+  const Lease* l = policy_.leases().LeaseOf(id);
+  if (l != nullptr && s.lease_id() != l->id && now - l->granted_at > kLeaseUnseenS) {
     // Not running the lease it was sent kLeaseUnseenS ago: lost on the way (sent while the
     // worker's DDS link was stale, or while it re-created its participant). Without this the
     // lease, and the run's training behind it, waited for good (the netns test saw 150 s).
-    auto l = leases_.find(w.lease);
-    if (l != leases_.end() && now - l->second.sent > kLeaseUnseenS) {
-      BTRL_LOG(WARNING) << "scheduler: worker " << s.worker_id().to_string() << " is not running lease " << w.lease
-                        << " (run " << l->second.run << ", " << (l->second.item.kind == WorkKind::kTrain ? "training" : "evaluation")
-                        << " episode " << l->second.item.episode << ") " << static_cast<int>(now - l->second.sent)
-                        << " s after it was sent; it goes out again";
-      CancelLease(w.lease, true);
-    }
+    BTRL_LOG(WARNING) << "scheduler: worker " << id << " is not running lease " << l->id << " (run " << l->run << ", "
+                      << (l->item.kind == WorkKind::kTrain ? "training" : "evaluation") << " episode " << l->item.episode
+                      << ") " << static_cast<int>(now - l->granted_at) << " s after it was sent; it goes out again";
+    CancelLease(l->id);
   }
-  w.episodes_done = s.episodes_done();
-  w.busy = s.busy_fraction();
-  w.hardware = s.hardware();
-  w.tasks.clear();
-  for (const auto& t : s.tasks()) w.tasks.insert(t.to_string());
 }
 
 void SchedulerService::Impl::Handle(const msg::LearnerStatus& s) {
   if (s.protocol() != msg::kProtocolVersion) return;
   HeardPeer();
-  auto it = learners_.find(s.learner_id().to_string());
-  if (it != learners_.end() && it->second.incarnation != s.incarnation()) {
-    LoseLearner(s.learner_id().to_string(), "it restarted");
-  }
-  LearnerView& l = learners_[s.learner_id().to_string()];
+  const std::string id = s.learner_id().to_string();
+  auto it = learners_.find(id);
+  if (it != learners_.end() && it->second.incarnation != s.incarnation()) LoseLearner(id, "it restarted");
+  LearnerView& l = learners_[id];
   l.incarnation = s.incarnation();
   l.last_seen = service::MonotonicSeconds();
   l.slots = s.slots();
   l.steps_per_s = s.gradient_steps_per_s();
   l.busy = s.busy_fraction();
+  if (!l.registered) {
+    // One learner process per host in a cluster; a host-less status (a hand-made client) is
+    // still one place of its own.
+    const std::string host = s.host().to_string().empty() ? id : s.host().to_string();
+    if (Status st = policy_.AddLearner(id, host, s.slots() * options_.runs_per_slot); !st.ok()) {
+      if (it == learners_.end()) BTRL_LOG(WARNING) << "scheduler: learner " << id << " not taken: " << st;
+      return;
+    }
+    l.registered = true;
+  }
   l.hosted.clear();
   l.hosted_done.clear();
   if (s.scheduler_incarnation() == incarnation_) {
@@ -498,38 +545,29 @@ void SchedulerService::Impl::Handle(const msg::LearnerStatus& s) {
       l.hosted_done[h.run_id()] = h.episodes_done();
     }
   }
-  DropStaleRuns(s.learner_id().to_string(), l);
-  for (auto& [id, r] : runs_) {
-    if (r.phase == RunState::kPlaced && r.learner == s.learner_id().to_string() && !r.ready) {
-      auto h = l.hosted.find(id);
-      if (h != l.hosted.end() && h->second == r.epoch) r.ready = true;
-    }
+  DropStaleRuns(id, l);
+  for (const auto& [run, epoch] : l.hosted) {
+    // The placement is loaded: its episodes may go out (a no-op once confirmed).
+    const std::string* at = policy_.LearnerOf(run);
+    if (at != nullptr && *at == id && policy_.EpochOf(run) == epoch) policy_.RunLoaded(run, epoch);
   }
 }
 
 void SchedulerService::Impl::Handle(const msg::EpisodeSummary& s) {
-  auto it = leases_.find(s.lease_id());
-  if (s.protocol() != msg::kProtocolVersion || it == leases_.end() || it->second.worker != s.worker_id().to_string() ||
-      workers_[s.worker_id().to_string()].incarnation != s.worker_incarnation() || it->second.run != s.run_id()) {
+  const Lease* found = policy_.leases().Find(s.lease_id());
+  auto w = workers_.find(s.worker_id().to_string());
+  if (s.protocol() != msg::kProtocolVersion || found == nullptr || found->worker != s.worker_id().to_string() ||
+      w == workers_.end() || w->second.incarnation != s.worker_incarnation() || found->run != s.run_id() ||
+      found->run_epoch != s.run_epoch()) {
     ++rejected_summaries_;
     return;
   }
-  const Lease lease = it->second;
-  leases_.erase(it);
-  WorkerState& w = workers_[s.worker_id().to_string()];
-  if (w.lease == s.lease_id()) w.lease = 0;
-  auto rit = runs_.find(lease.run);
-  if (rit == runs_.end() || rit->second.progress == nullptr) return;
-  RunState& r = rit->second;
-  if (s.run_epoch() != r.epoch) {
-    ++rejected_summaries_;
-    return;
-  }
+  const Lease lease = *found;
+  RunState& r = runs_.at(lease.run);
   if (s.failed()) {
-    r.progress->Lost(lease.item);
-    train_lost_ |= lease.item.kind == WorkKind::kTrain;
+    CancelAtWorkers(policy_.FailLease(lease.id).leases, 1);  // its own worker knows
     r.last_error = s.error().to_string();
-    if (s.aborted() && w.hardware) {
+    if (s.aborted() && w->second.hardware) {
       // A hardware episode the operator or a lost robot bridge stopped: not the run's fault. Only
       // a hardware worker may say so; from a simulation worker it counts as a failure.
       BTRL_LOG(INFO) << "scheduler: run " << r.id << ": episode aborted on " << s.worker_id().to_string() << ": "
@@ -541,6 +579,7 @@ void SchedulerService::Impl::Handle(const msg::EpisodeSummary& s) {
     }
     return;
   }
+  Settlement settled;
   if (lease.item.kind == WorkKind::kTrain) {
     TrainResult t;
     t.episode = s.episode();
@@ -553,18 +592,18 @@ void SchedulerService::Impl::Handle(const msg::EpisodeSummary& s) {
     t.gradient_steps = s.gradient_steps();
     t.worker = s.worker_id().to_string();
     t.wall_ms = s.wall_ms();
-    if (!r.progress->CompleteTrain(t)) ++rejected_summaries_;
-    if (r.progress->train_done() == r.options.episodes) place_due_ = true;  // its slot is free for the next run
+    settled = policy_.CompleteTrain(lease.id, t);
   } else {
-    EvalResult e{s.context_index(), s.episode_return(), s.outcome().to_string(), s.steps()};
-    if (!r.progress->CompleteEval(lease.item, e)) ++rejected_summaries_;
+    settled = policy_.CompleteEval(lease.id, {s.context_index(), s.episode_return(), s.outcome().to_string(), s.steps()});
   }
+  if (!settled.accepted) ++rejected_summaries_;
+  Settle(r, std::move(settled));
 }
 
 void SchedulerService::Impl::Handle(const msg::CheckpointChunk& c) {
   auto it = runs_.find(c.run_id());
-  if (c.protocol() != msg::kProtocolVersion || it == runs_.end() || it->second.epoch != c.run_epoch() ||
-      it->second.progress == nullptr) {
+  if (c.protocol() != msg::kProtocolVersion || it == runs_.end() || it->second.phase != RunState::kActive ||
+      c.run_epoch() == 0 || policy_.EpochOf(c.run_id()) != c.run_epoch()) {
     return;
   }
   RunState& r = it->second;
@@ -587,69 +626,52 @@ void SchedulerService::Impl::Handle(const msg::CheckpointChunk& c) {
                       << " is shorter than its learner state; ignored";
     return;
   }
-  r.progress->OfferCheckpoint(std::move(pc));
+  Settle(r, policy_.OfferCheckpoint(r.id, c.run_epoch(), std::move(pc)));
 }
 
-void SchedulerService::Impl::CancelLease(uint64_t lease_id, bool send) {
-  auto it = leases_.find(lease_id);
-  if (it == leases_.end()) return;
-  auto r = runs_.find(it->second.run);
-  if (r != runs_.end() && r->second.progress != nullptr) {
-    r->second.progress->Lost(it->second.item);
-    train_lost_ |= it->second.item.kind == WorkKind::kTrain;
-  }
-  auto w = workers_.find(it->second.worker);
-  if (send && w != workers_.end()) {
+void SchedulerService::Impl::CancelAtWorkers(const std::vector<Lease>& ended, size_t silent) {
+  for (size_t k = silent; k < ended.size(); ++k) {
+    const Lease& l = ended[k];
+    auto w = workers_.find(l.worker);
+    if (w == workers_.end()) continue;
     msg::EpisodeAssignment a;
     a.protocol(msg::kProtocolVersion);
-    a.worker_id(it->second.worker);
+    a.worker_id(l.worker);
     a.worker_incarnation(w->second.incarnation);
     a.scheduler_incarnation(incarnation_);
-    a.lease_id(lease_id);
+    a.lease_id(l.id);
     a.cancel(true);
     assign_w_.Write(a);
   }
-  if (w != workers_.end() && w->second.lease == lease_id) w->second.lease = 0;
-  leases_.erase(it);
 }
 
-// Takes a run off its learner: its leases are cancelled and the learner told to drop it. With
-// `rewind`, the run goes back to pending from its last committed checkpoint; without, the caller
-// decides its phase (a finished run).
-void SchedulerService::Impl::Unplace(RunState& r, bool rewind) {
-  std::vector<uint64_t> cancel;
-  for (const auto& [id, l] : leases_) {
-    if (l.run == r.id) cancel.push_back(id);
-  }
-  for (uint64_t id : cancel) CancelLease(id, true);
-  if (!r.learner.empty()) {
-    msg::RunPlacement p;
-    p.protocol(msg::kProtocolVersion);
-    p.learner_id(r.learner);
-    p.scheduler_incarnation(incarnation_);
-    p.run_id(r.id);
-    p.run_epoch(r.epoch);
-    p.drop(true);
-    place_w_.Write(p);
-  }
-  r.ready = false;
-  r.learner.clear();
-  if (!rewind) return;
-  r.phase = RunState::kPending;
-  if (Status s = ResumeProgress(r); !s.ok()) FailRun(r, s.message());
+void SchedulerService::Impl::SendDrop(const std::string& learner, int64_t run, uint64_t epoch) {
+  msg::RunPlacement p;
+  p.protocol(msg::kProtocolVersion);
+  p.learner_id(learner);
+  p.scheduler_incarnation(incarnation_);
+  p.run_id(run);
+  p.run_epoch(epoch);
+  p.drop(true);
+  place_w_.Write(p);
+}
+
+void SchedulerService::Impl::Withdraw(RunState& r) {
+  const std::string* at = policy_.LearnerOf(r.id);
+  const std::string learner = at != nullptr ? *at : "";
+  const uint64_t epoch = policy_.EpochOf(r.id);
+  CancelAtWorkers(policy_.RemoveRun(r.id));
+  if (!learner.empty()) SendDrop(learner, r.id, epoch);
+  r.chunks.clear();
 }
 
 void SchedulerService::Impl::LoseLearner(const std::string& id, const std::string& why) {
-  int moved = 0;
-  for (auto& [run_id, r] : runs_) {
-    if (r.phase == RunState::kPlaced && r.learner == id) {
-      r.learner.clear();  // nothing to tell a learner that is gone
-      Unplace(r);
-      ++moved;
-    }
-  }
+  // Nothing to tell a learner that is gone; its runs' leases are cancelled at their workers.
+  const Displaced d = policy_.LoseLearner(id);
+  CancelAtWorkers(d.leases);
+  for (int64_t run : d.runs) runs_.at(run).chunks.clear();
   learners_.erase(id);
-  BTRL_LOG(WARNING) << "scheduler: learner " << id << " lost (" << why << "); " << moved
+  BTRL_LOG(WARNING) << "scheduler: learner " << id << " lost (" << why << "); " << d.runs.size()
                     << " runs go back to their last checkpoint";
 }
 
@@ -657,13 +679,14 @@ void SchedulerService::Impl::CheckLiveness(double now) {
   for (auto& [id, w] : workers_) {
     if (w.alive && now - w.last_seen > options_.worker_timeout_s) {
       w.alive = false;
-      if (w.lease != 0) {
-        BTRL_LOG(WARNING) << "scheduler: worker " << id << " went silent; its episode is handed out again";
-        // Sent although the worker may not hear it now: if it is only cut off, the reliable
-        // writer delivers the cancel when the link is back and the worker drops the stale
-        // episode at once instead of waiting for its learner to time out.
-        CancelLease(w.lease, true);
-      }
+      if (!w.registered) continue;
+      w.registered = false;
+      const Displaced d = policy_.LoseWorker(id);
+      if (!d.leases.empty()) BTRL_LOG(WARNING) << "scheduler: worker " << id << " went silent; its episode is handed out again";
+      // Sent although the worker may not hear it now: if it is only cut off, the reliable
+      // writer delivers the cancel when the link is back and the worker drops the stale
+      // episode at once instead of waiting for its learner to time out.
+      CancelAtWorkers(d.leases);
     }
   }
   std::vector<std::string> lost;
@@ -675,10 +698,7 @@ void SchedulerService::Impl::CheckLiveness(double now) {
 
 void SchedulerService::Impl::RelinkIfLonely(double now) {
   if (heard_since_connect_ || now - connected_at_ < lonely_wait_) return;
-  int waiting = 0;
-  for (const auto& [id, r] : runs_) {
-    waiting += r.phase == RunState::kPending && !sweeps_[r.sweep_id].stopped;
-  }
+  const size_t waiting = policy_.pending_runs();
   if (waiting == 0) return;
   BTRL_LOG(WARNING) << "scheduler: no learner or worker heard in the " << static_cast<int>(now - connected_at_)
                     << " s since the DDS participant was made, with " << waiting
@@ -708,30 +728,22 @@ void SchedulerService::Impl::DropStaleRuns(const std::string& id, LearnerView& l
     it = now - it->second > 10 ? l.drops_sent.erase(it) : std::next(it);
   }
   for (const auto& [run_id, epoch] : l.hosted) {
-    auto r = runs_.find(run_id);
-    if (r != runs_.end() && r->second.learner == id && r->second.epoch == epoch) continue;
+    const std::string* at = policy_.LearnerOf(run_id);
+    if (at != nullptr && *at == id && policy_.EpochOf(run_id) == epoch) continue;
     auto [sent, fresh] = l.drops_sent.try_emplace({run_id, epoch}, now);
     if (!fresh && now - sent->second < 2) continue;
     sent->second = now;
     BTRL_LOG(INFO) << "scheduler: learner " << id << " still hosts run " << run_id << " placement " << epoch
                    << ", which is no longer placed there; telling it to drop it";
-    msg::RunPlacement p;
-    p.protocol(msg::kProtocolVersion);
-    p.learner_id(id);
-    p.scheduler_incarnation(incarnation_);
-    p.run_id(run_id);
-    p.run_epoch(epoch);
-    p.drop(true);
-    place_w_.Write(p);
+    SendDrop(id, run_id, epoch);
   }
 }
 
 void SchedulerService::Impl::CheckStalls(double now) {
   for (auto& [id, r] : runs_) {
-    if (r.progress == nullptr) continue;
-    const int64_t done = r.progress->train_done();
-    if (r.phase != RunState::kPlaced || !r.ready || done != r.train_seen || done == r.options.episodes ||
-        sweeps_[r.sweep_id].stopped) {
+    const RunProgress* p = r.phase == RunState::kActive ? policy_.Progress(id) : nullptr;
+    const int64_t done = p != nullptr ? p->train_done() : -1;
+    if (p == nullptr || !policy_.IsLoaded(id) || done != r.train_seen || done == r.options.episodes) {
       r.train_seen = done;
       r.train_moved_at = now;
       continue;
@@ -739,31 +751,33 @@ void SchedulerService::Impl::CheckStalls(double now) {
     if (now - r.train_moved_at < kStallS || now - r.stall_logged_at < kStallS) continue;
     r.stall_logged_at = now;
     std::string out;
-    for (const auto& [lease_id, l] : leases_) {
-      if (l.run != id) continue;
-      auto w = workers_.find(l.worker);
-      out += std::string(out.empty() ? "" : ", ") + (l.item.kind == WorkKind::kTrain ? "train " : "eval ") +
-             std::to_string(l.item.episode) + " on " + l.worker + " for " + std::to_string(static_cast<int>(now - l.sent)) +
-             " s" + (w != workers_.end() && w->second.alive ? "" : " (silent)");
+    for (uint64_t lease_id : policy_.leases().LeaseIdsOf(id)) {
+      const Lease* l = policy_.leases().Find(lease_id);
+      if (l == nullptr) continue;
+      auto w = workers_.find(l->worker);
+      out += std::string(out.empty() ? "" : ", ") + (l->item.kind == WorkKind::kTrain ? "train " : "eval ") +
+             std::to_string(l->item.episode) + " on " + l->worker + " for " +
+             std::to_string(static_cast<int>(now - l->granted_at)) + " s" +
+             (w != workers_.end() && w->second.alive ? "" : " (silent)");
     }
+    const std::string learner = policy_.LearnerOf(id) != nullptr ? *policy_.LearnerOf(id) : "";
     std::string at_learner = "does not report it";
-    if (auto lv = learners_.find(r.learner); lv != learners_.end()) {
+    if (auto lv = learners_.find(learner); lv != learners_.end()) {
       auto h = lv->second.hosted.find(id);
       if (h != lv->second.hosted.end()) {
         at_learner = "reports placement " + std::to_string(h->second) + " at " +
                      std::to_string(lv->second.hosted_done[id]) + " training episodes";
       }
     }
-    BTRL_LOG(WARNING) << "scheduler: run " << id << " (placement " << r.epoch << "): no training episode back for "
+    BTRL_LOG(WARNING) << "scheduler: run " << id << " (placement " << policy_.EpochOf(id) << "): no training episode back for "
                       << static_cast<int>(now - r.train_moved_at) << " s at " << done << " of " << r.options.episodes
-                      << "; out: " << (out.empty() ? "nothing" : out) << "; learner " << r.learner << " " << at_learner;
+                      << "; out: " << (out.empty() ? "nothing" : out) << "; learner " << learner << " " << at_learner;
   }
 }
 
-Status SchedulerService::Impl::SendPlacement(RunState& r) {
-  r.epoch = next_epoch_++;
+Status SchedulerService::Impl::SendPlacement(RunState& r, const PlaceDecision& pd) {
   std::string state, rows;
-  int64_t resume = r.progress->committed();
+  const int64_t resume = pd.resume_episode;
   if (resume > 0) {
     BTRL_ASSIGN_OR_RETURN(auto stored, store_->LatestCheckpoint(r.id));
     if (!stored.has_value() || stored->episode != resume) {
@@ -777,10 +791,10 @@ Status SchedulerService::Impl::SendPlacement(RunState& r) {
   }
   msg::RunPlacement p;
   p.protocol(msg::kProtocolVersion);
-  p.learner_id(r.learner);
+  p.learner_id(pd.learner);
   p.scheduler_incarnation(incarnation_);
   p.run_id(r.id);
-  p.run_epoch(r.epoch);
+  p.run_epoch(pd.epoch);
   p.run_options(std::vector<uint8_t>(r.cell.begin(), r.cell.end()));
   p.checkpoint_every(r.checkpoint_every);
   p.resume_episode(resume);
@@ -792,9 +806,9 @@ Status SchedulerService::Impl::SendPlacement(RunState& r) {
     for (size_t k = 0; k < n; ++k) {
       msg::CheckpointChunk m;
       m.protocol(msg::kProtocolVersion);
-      m.learner_id(r.learner);
+      m.learner_id(pd.learner);
       m.run_id(r.id);
-      m.run_epoch(r.epoch);
+      m.run_epoch(pd.epoch);
       m.episodes_done(resume);
       m.state_bytes(state.size());
       m.chunk(static_cast<uint32_t>(k));
@@ -812,119 +826,75 @@ Status SchedulerService::Impl::SendPlacement(RunState& r) {
   return Status::Ok();
 }
 
-void SchedulerService::Impl::Place(double now) {
-  std::vector<int64_t> pending;
-  for (auto& [id, r] : runs_) {
-    if (r.phase == RunState::kPending && r.progress != nullptr && !sweeps_[r.sweep_id].stopped) pending.push_back(id);
-  }
-  if (pending.empty()) return;
-  std::vector<LearnerSlots> slots;
-  for (const auto& [id, l] : learners_) {
-    // A run whose training is over only waits for its evaluations (inference, no gradient
-    // steps): its slot takes the next run meanwhile.
-    int hosted = 0;
-    for (const auto& [rid, r] : runs_) {
-      hosted += r.phase == RunState::kPlaced && r.learner == id && r.progress != nullptr &&
-                r.progress->train_done() < r.options.episodes;
-    }
-    slots.push_back({id, l.slots * options_.runs_per_slot, hosted});
-  }
-  for (const auto& [run_id, learner] : PlaceRuns(pending, slots)) {
-    RunState& r = runs_[run_id];
-    r.learner = learner;
-    r.phase = RunState::kPlaced;
-    r.ready = false;
-    if (Status s = SendPlacement(r); !s.ok()) FailRun(r, s.message());
-  }
-}
 
-// A run whose next training episode went back (its worker was lost) while a later one is out: the
-// later lease's worker only waits at the learner for the lost one, so it is cancelled and handed
-// out again in order; otherwise, with every worker waiting, nobody would re-run the lost episode.
-// Safe at any point: the learner replays an episode's served actions to a re-run of it.
-void SchedulerService::Impl::CancelAheadOfLost() {
-  std::vector<uint64_t> cancel;
-  for (const auto& [id, l] : leases_) {
-    if (l.item.kind != WorkKind::kTrain) continue;
-    auto it = runs_.find(l.run);
-    if (it == runs_.end() || it->second.progress == nullptr) continue;
-    const RunProgress& p = *it->second.progress;
-    const std::optional<WorkItem> next = p.NextTrain();
-    if (l.item.episode > p.train_done() && next.has_value() && next->episode == p.train_done()) cancel.push_back(id);
-  }
-  for (uint64_t id : cancel) CancelLease(id, true);
-}
-
-void SchedulerService::Impl::Assign(double now) {
-  if (train_lost_ && options_.train_window > 1) CancelAheadOfLost();
-  train_lost_ = false;
-  std::vector<RunState*> ready;
-  for (auto& [id, r] : runs_) {
-    if (r.phase == RunState::kPlaced && r.ready && !sweeps_[r.sweep_id].stopped) ready.push_back(&r);
-  }
-  if (ready.empty()) return;
-  bool sim_exhausted = false;  // a simulation worker found nothing: no other one will
-  for (auto& [wid, w] : workers_) {
-    if (!w.alive || w.lease != 0) continue;
-    if (!w.hardware && sim_exhausted) continue;
-    // Evaluation work first (it runs in parallel), then each run's next training episode, then the
-    // episodes leased ahead (their workers wait at the learner), round-robin over runs.
-    RunState* pick = nullptr;
-    WorkItem item;
-    for (int pass = 0; pass < 3 && pick == nullptr; ++pass) {
-      for (size_t k = 0; k < ready.size() && pick == nullptr; ++k) {
-        RunState* r = ready[(rr_ + k) % ready.size()];
-        if (!Serves(w, r->options.task.name)) continue;
-        std::optional<WorkItem> next;
-        if (pass == 0) {
-          auto items = r->progress->Ready(1);
-          if (!items.empty() && items[0].kind != WorkKind::kTrain) next = items[0];
-        } else {
-          next = r->progress->NextTrain();
-          if (next.has_value() && (next->episode == r->progress->train_done()) != (pass == 1)) next.reset();
-        }
-        if (!next.has_value()) continue;
-        pick = r;
-        item = *next;
-      }
-    }
-    if (pick == nullptr) {
-      // Workers differ in the tasks they serve (a robot takes only its own): look at the others.
-      if (!w.hardware) sim_exhausted = true;
+void SchedulerService::Impl::Apply(const Decisions& d) {
+  for (const PlaceDecision& p : d.placements) {
+    RunState& r = runs_.at(p.run);
+    if (Status s = SendPlacement(r, p); !s.ok()) {
+      FailRun(r, s.message());
       continue;
     }
-    ++rr_;
-    const uint64_t lease_id = next_lease_++ ^ (incarnation_ << 32);
-    msg::EpisodeAssignment a;
-    a.protocol(msg::kProtocolVersion);
-    a.worker_id(wid);
-    a.worker_incarnation(w.incarnation);
-    a.scheduler_incarnation(incarnation_);
-    a.lease_id(lease_id);
-    a.sweep_id(pick->sweep_id);
-    a.run_id(pick->id);
-    a.run_epoch(pick->epoch);
-    a.learner_id(pick->learner);
-    a.mode(ModeOf(item.kind));
-    const rollout::RunPlan& plan = pick->setup.plan;
-    if (item.kind == WorkKind::kTrain) {
-      a.episode(item.episode);
-      item.context_index = 0;
-      const int c = plan.ContextIndexForEpisode(item.episode);
-      a.context_index(c);
-      a.context_values(plan.training[c]);
-    } else {
-      a.eval_version(item.episode);
-      a.context_index(item.context_index);
-      a.context_values(item.kind == WorkKind::kEvalCurve ? plan.training[item.context_index]
-                                                         : plan.validation[item.context_index]);
+    if (!r.started) {
+      if (Status s = store_->MarkRunStarted(r.id); !s.ok()) BTRL_LOG(WARNING) << "scheduler: run " << r.id << ": " << s;
+      r.started = true;
     }
-    a.run_options(std::vector<uint8_t>(pick->cell.begin(), pick->cell.end()));
-    pick->progress->Leased(item);
-    leases_[lease_id] = {pick->id, item, wid, now};
-    w.lease = lease_id;
-    assign_w_.Write(a);
   }
+  for (const Lease& l : d.assignments) SendAssignment(l);
+}
+
+void SchedulerService::Impl::SendAssignment(const Lease& l) {
+  const RunState& r = runs_.at(l.run);
+  const std::string* learner = policy_.LearnerOf(l.run);
+  msg::EpisodeAssignment a;
+  a.protocol(msg::kProtocolVersion);
+  a.worker_id(l.worker);
+  a.worker_incarnation(workers_.at(l.worker).incarnation);
+  a.scheduler_incarnation(incarnation_);
+  a.lease_id(l.id);
+  a.sweep_id(r.sweep_id);
+  a.run_id(r.id);
+  a.run_epoch(l.run_epoch);
+  a.learner_id(learner != nullptr ? *learner : "");
+  a.mode(ModeOf(l.item.kind));
+  const rollout::RunPlan& plan = r.setup.plan;
+  if (l.item.kind == WorkKind::kTrain) {
+    a.episode(l.item.episode);
+    const int c = plan.ContextIndexForEpisode(l.item.episode);
+    a.context_index(c);
+    a.context_values(plan.training[c]);
+  } else {
+    a.eval_version(l.item.episode);
+    a.context_index(l.item.context_index);
+    a.context_values(l.item.kind == WorkKind::kEvalCurve ? plan.training[l.item.context_index]
+                                                         : plan.validation[l.item.context_index]);
+  }
+  a.run_options(std::vector<uint8_t>(r.cell.begin(), r.cell.end()));
+  assign_w_.Write(a);
+}
+
+void SchedulerService::Impl::Settle(RunState& r, Settlement s) {
+  CancelAtWorkers(s.ended);
+  for (Commit& c : s.commits) {
+    if (Status st = CommitOne(r, std::move(c)); !st.ok()) {
+      FailRun(r, "committing a checkpoint: " + st.message());
+      return;
+    }
+  }
+  if (!s.finished.has_value()) return;
+  // The policy has forgotten the run; drop it from the learner that hosted it.
+  if (!s.learner.empty()) SendDrop(s.learner, r.id, 0);
+  std::vector<storage::EvaluationRow> rows;
+  for (const EvalResult& e : *s.finished) {
+    rows.push_back({e.context_index, r.setup.plan.validation[e.context_index], e.episode_return, e.outcome, e.steps});
+  }
+  if (Status st = store_->FinishRun(r.id, rows); !st.ok()) {
+    FailRun(r, "finishing: " + st.message());
+    return;
+  }
+  r.phase = RunState::kDone;
+  r.chunks.clear();
+  BTRL_LOG(INFO) << "scheduler: run " << r.id << " finished";
+  FinishSweepIfDone(r.sweep_id);
 }
 
 Status SchedulerService::Impl::CommitOne(RunState& r, Commit c) {
@@ -960,52 +930,26 @@ Status SchedulerService::Impl::CommitOne(RunState& r, Commit c) {
   return store_->CommitCheckpoint(r.id, w);
 }
 
+
 void SchedulerService::Impl::FailRun(RunState& r, const std::string& why) {
   BTRL_LOG(ERROR) << "scheduler: run " << r.id << " failed: " << why;
-  std::vector<uint64_t> cancel;
-  for (const auto& [id, l] : leases_) {
-    if (l.run == r.id) cancel.push_back(id);
-  }
-  for (uint64_t id : cancel) CancelLease(id, true);
+  if (r.phase == RunState::kActive) Withdraw(r);
   (void)store_->MarkRunFailed(r.id, why);
   r.phase = RunState::kFailed;
-  r.progress.reset();
+  r.chunks.clear();
+  FinishSweepIfDone(r.sweep_id);
 }
 
-void SchedulerService::Impl::CommitReady() {
-  for (auto& [id, r] : runs_) {
-    if (r.progress == nullptr || (r.phase != RunState::kPlaced && r.phase != RunState::kPending)) continue;
-    while (auto c = r.progress->TakeCommit()) {
-      if (Status s = CommitOne(r, std::move(*c)); !s.ok()) {
-        FailRun(r, "committing a checkpoint: " + s.message());
-        break;
-      }
-    }
-    if (r.progress != nullptr && r.progress->Finished()) {
-      std::vector<storage::EvaluationRow> rows;
-      const auto v = *r.progress->Validation();
-      for (const EvalResult& e : v) {
-        rows.push_back({e.context_index, r.setup.plan.validation[e.context_index], e.episode_return, e.outcome, e.steps});
-      }
-      if (Status s = store_->FinishRun(r.id, rows); !s.ok()) {
-        FailRun(r, "finishing: " + s.message());
-        continue;
-      }
-      Unplace(r, /*rewind=*/false);  // drop it from its learner
-      r.phase = RunState::kDone;
-      r.progress.reset();
-      BTRL_LOG(INFO) << "scheduler: run " << r.id << " finished";
-    }
+void SchedulerService::Impl::FinishSweepIfDone(int64_t sweep_id) {
+  SweepState& s = sweeps_[sweep_id];
+  if (s.finished || s.runs.empty()) return;
+  for (int64_t id : s.runs) {
+    const RunState& r = runs_[id];
+    if (r.phase != RunState::kDone && r.phase != RunState::kFailed) return;
   }
-  for (auto& [sid, s] : sweeps_) {
-    bool all = !s.runs.empty();
-    for (int64_t id : s.runs) all = all && (runs_[id].phase == RunState::kDone || runs_[id].phase == RunState::kFailed);
-    if (all && s.episodes_total >= 0) {
-      (void)store_->FinishSweep(sid);
-      s.episodes_total = -1;  // finished marker
-      BTRL_LOG(INFO) << "scheduler: sweep " << sid << " finished";
-    }
-  }
+  (void)store_->FinishSweep(sweep_id);
+  s.finished = true;
+  BTRL_LOG(INFO) << "scheduler: sweep " << sweep_id << " finished";
 }
 
 void SchedulerService::Impl::PublishStatus(double now) {
@@ -1045,13 +989,14 @@ void SchedulerService::Impl::PublishStatus(double now) {
     for (int64_t id : s.runs) {
       const RunState& r = runs_[id];
       switch (r.phase) {
-        case RunState::kPending: ++pending; break;
-        case RunState::kPlaced: ++running; break;
+        case RunState::kActive: policy_.IsPlaced(id) ? ++running : ++pending; break;
+        case RunState::kStopped: ++pending; break;
         case RunState::kDone: ++done; break;
         case RunState::kFailed: ++failed; break;
       }
-      if (r.progress != nullptr) {
-        episodes += r.progress->train_done();
+      const RunProgress* p = r.phase == RunState::kActive ? policy_.Progress(id) : nullptr;
+      if (p != nullptr) {
+        episodes += p->train_done();
         total += r.options.episodes;
       } else if (r.phase == RunState::kDone) {
         episodes += r.options.episodes;
@@ -1126,6 +1071,7 @@ void SchedulerService::Impl::PublishStatus(double now) {
   std::rename(tmp.c_str(), options_.status_file.c_str());
 }
 
+
 Status SchedulerService::Impl::Run(const std::atomic<bool>* stop) {
   stop_ = stop;
   BTRL_LOG(INFO) << "scheduler: results in " << options_.db << ", DDS domain " << options_.dds.domain_id
@@ -1143,14 +1089,9 @@ Status SchedulerService::Impl::Run(const std::atomic<bool>* stop) {
       CheckLiveness(now);
       CheckStalls(now);
       RelinkIfLonely(now);
-      Place(now);
       last_maintenance_ = now;
-    } else if (place_due_) {
-      Place(now);
     }
-    place_due_ = false;
-    CommitReady();
-    Assign(now);
+    Apply(policy_.Decide(now));
     if (now - last_status_ > 0.5) {
       PublishStatus(now);
       last_status_ = now;

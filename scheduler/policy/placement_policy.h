@@ -13,7 +13,16 @@
 //    host that comes back re-registers (AddLearner) and, all its slots being free, is filled first.
 //  - A worker (or host) going away: its leases end and their items are handed out again.
 //  - A run's episodes are handed out only once its learner confirmed the placement (RunLoaded),
-//    evaluation work first, round robin over runs, to the worker idle longest.
+//    evaluation work first, then next training episodes, then training episodes ahead of one still
+//    out (a training window of 2), round robin over runs, to the worker idle longest among those
+//    serving the run's pool (lease_table.h: the service's pools are task names, so a robot gets
+//    only its task's episodes).
+//  - A run whose training is over gives its slot back and stays on its learner until its
+//    evaluations are done (they need inference only), so the slot takes the next run.
+//  - With a training window of 2, a training episode that goes back (lost worker, failed episode)
+//    while a later one is out ends the later lease too: its worker only waits at the learner for
+//    the earlier one, and with every worker waiting nobody would re-run it. The caller cancels
+//    the ended lease at its worker.
 //  - A placement has an epoch; results and checkpoints of an older placement are refused.
 //
 // Cost per decision or event: O(log n) in learners, workers and runs, plus the work the event
@@ -53,7 +62,7 @@ struct Decisions {
   std::vector<Lease> assignments;  // item of run (at epoch) to worker, as lease id
 };
 
-// What a process or host going away took with it.
+// What a process or host going away, or a lease failing, took with it.
 struct Displaced {
   std::vector<int64_t> runs;    // placed runs sent back to pending, rewound to their checkpoint
   std::vector<Lease> leases;    // leases that ended; on a live worker the caller cancels them
@@ -64,6 +73,13 @@ struct Settlement {
   bool accepted = false;            // false: stale, duplicate or unknown (nothing changed)
   std::vector<Commit> commits;      // to write, in order, in one transaction each
   std::optional<std::vector<EvalResult>> finished;  // the run finished: its validation results
+  std::string learner;              // finished: the learner that hosted it (the caller drops it there)
+  std::vector<Lease> ended;         // other leases this ended (a refused training result with a
+                                    // later one out); the caller cancels them at their workers
+};
+
+struct PolicyOptions {
+  uint64_t lease_id_salt = 0;  // see LeaseTable
 };
 
 struct PolicyCounters {
@@ -73,15 +89,19 @@ struct PolicyCounters {
 
 class PlacementPolicy {
  public:
-  // A run to place: shape, and where it resumes (committed episodes, the committed curve).
-  // AlreadyExists for a known run id; InvalidArgument for a shape with episodes < 1 or committed
-  // outside [0, episodes].
-  Status AddRun(int64_t run, const RunShape& shape, int64_t committed = 0, std::vector<CurveResult> curve = {});
+  explicit PlacementPolicy(const PolicyOptions& options = {}) : leases_(options.lease_id_salt) {}
+
+  // A run to place: shape, where it resumes (committed episodes, the committed curve) and the pool
+  // of workers that may run its episodes. AlreadyExists for a run id not finished nor removed;
+  // InvalidArgument for a shape with episodes < 1 or committed outside [0, episodes]. A run taken
+  // out with RemoveRun may be added again (a stopped sweep resumed).
+  Status AddRun(int64_t run, const RunShape& shape, int64_t committed = 0, std::vector<CurveResult> curve = {},
+                const std::string& pool = "");
 
   // Processes and hosts. AddLearner / AddWorker also serve a return: a process that went away
   // (removed by a Lose* call) registers again. Errors as SlotPool / LeaseTable.
   Status AddLearner(const std::string& id, const std::string& host, int slots);
-  Status AddWorker(const std::string& id, const std::string& host);
+  Status AddWorker(const std::string& id, const std::string& host, const std::vector<std::string>& pools = {""});
   Displaced LoseLearner(const std::string& id);
   Displaced LoseWorker(const std::string& id);
   Displaced LoseHost(const std::string& host);  // every learner and worker on it
@@ -91,20 +111,26 @@ class PlacementPolicy {
   // Results of a lease. A result that does not match its lease ends the lease and is refused.
   Settlement CompleteTrain(uint64_t lease, const TrainResult& r);
   Settlement CompleteEval(uint64_t lease, const EvalResult& r);
-  // The episode failed on its worker: the lease ends and the item is handed out again. Returns the
-  // ended lease (nullopt if it was not out). Failure limits are the caller's.
-  std::optional<Lease> FailLease(uint64_t lease);
+  // The episode failed on its worker, or the caller cancels it: the lease ends and the item is
+  // handed out again. leases[0] is that lease (none if it was not out); any after it are training
+  // leases of the same run ahead of it that ended too (see the rules), for the caller to cancel.
+  // Failure limits are the caller's.
+  Displaced FailLease(uint64_t lease);
   // A checkpoint from the run's learner for placement `epoch`.
   Settlement OfferCheckpoint(int64_t run, uint64_t epoch, PendingCheckpoint c);
   // Takes a run out of the sweep (stopped or failed by the caller): its slot frees, its leases end.
   std::vector<Lease> RemoveRun(int64_t run);
 
-  // Fills free slots, then idle workers. Call after any change; cheap when nothing can move.
-  Decisions Decide();
+  // Fills free slots, then idle workers; `now` (the caller's clock) stamps the leases granted.
+  // Call after any change; cheap when nothing can move.
+  Decisions Decide(double now = 0);
 
   // Introspection. A finished run is forgotten but for its id (Progress() is nullptr then).
   const RunProgress* Progress(int64_t run) const;
   bool IsPlaced(int64_t run) const;
+  // The current placement of a placed run (0 otherwise), and whether its learner confirmed it.
+  uint64_t EpochOf(int64_t run) const;
+  bool IsLoaded(int64_t run) const;
   const std::string* LearnerOf(int64_t run) const { return slots_.LearnerOf(run); }
   size_t pending_runs() const { return pending_.size(); }
   size_t placed_runs() const { return slots_.hosted(); }
@@ -120,6 +146,7 @@ class PlacementPolicy {
   enum class Phase { kPending, kPlaced, kDone };
   struct Run {
     RunProgress progress;
+    uint32_t pool = 0;
     Phase phase = Phase::kPending;
     uint64_t epoch = 0;
     bool loaded = false;
@@ -129,12 +156,16 @@ class PlacementPolicy {
   void Enqueue(int64_t id, Run& r);
   void Unplace(int64_t id, Run& r, Displaced* out);
   void Refresh(int64_t id, Run& r);
+  // The item of lease `lost` (already ended) goes back; training leases ahead of it end too.
+  void LoseItem(const Lease& lost, Run& r, std::vector<Lease>* ended);
+  ReadyQueue& ReadyOf(const Run& r) { return ready_[r.pool]; }
   Settlement Settle(int64_t id, Run& r);
   Run* Current(uint64_t lease_id, Lease* lease);
 
   SlotPool slots_;
   LeaseTable leases_;
-  ReadyQueue ready_;
+  std::vector<ReadyQueue> ready_;             // by pool
+  uint32_t next_pool_ = 0;                    // Decide starts its assignments here, round robin
   std::unordered_map<int64_t, Run> runs_;     // runs not finished
   std::unordered_set<int64_t> finished_ids_;
   // (0: placed before / resuming, 1: fresh; arrival; run): begin() is placed next.

@@ -42,5 +42,17 @@ TEST(ReadyQueueTest, ARemovedOrChangedRunIsNotServedFromItsOldPlace) {
   EXPECT_EQ(q.size(), 0u);
 }
 
+TEST(ReadyQueueTest, TrainingAheadOfAnEpisodeStillOutComesAfterEveryNextTrainingEpisode) {
+  ReadyQueue q;
+  q.Set(1, Readiness::kTrainAhead);
+  q.Set(2, Readiness::kTrain);
+  q.Set(3, Readiness::kEval);
+  EXPECT_EQ(q.size(), 3u);
+  EXPECT_EQ(q.Pop(), 3);
+  EXPECT_EQ(q.Pop(), 2);
+  EXPECT_EQ(q.Pop(), 1);
+  EXPECT_FALSE(q.Pop().has_value());
+}
+
 }  // namespace
 }  // namespace btrl::scheduler

@@ -23,7 +23,10 @@ std::vector<int64_t> SlotPool::RemoveLearner(const std::string& id) {
   if (it == learners_.end()) return {};
   Learner& l = it->second;
   std::vector<int64_t> runs(l.runs.begin(), l.runs.end());
+  runs.insert(runs.end(), l.relieved.begin(), l.relieved.end());
+  std::sort(runs.begin(), runs.end());
   for (int64_t r : runs) run_learner_.erase(r);
+  holding_ -= static_cast<int>(l.runs.size());
   if (FreeOf(l) > 0) free_.erase({-FreeOf(l), id});
   total_slots_ -= l.slots;
   auto h = by_host_.find(l.host);
@@ -56,16 +59,33 @@ std::optional<std::string> SlotPool::Acquire(int64_t run) {
   l.runs.insert(run);
   if (FreeOf(l) > 0) free_.insert({-FreeOf(l), id});
   run_learner_[run] = id;
+  ++holding_;
   return id;
+}
+
+bool SlotPool::Relieve(int64_t run) {
+  auto it = run_learner_.find(run);
+  if (it == run_learner_.end()) return false;
+  Learner& l = learners_.at(it->second);
+  if (!l.runs.contains(run)) return false;
+  if (FreeOf(l) > 0) free_.erase({-FreeOf(l), it->second});
+  l.runs.erase(run);
+  l.relieved.insert(run);
+  free_.insert({-FreeOf(l), it->second});
+  --holding_;
+  return true;
 }
 
 bool SlotPool::Release(int64_t run) {
   auto it = run_learner_.find(run);
   if (it == run_learner_.end()) return false;
   Learner& l = learners_.at(it->second);
-  if (FreeOf(l) > 0) free_.erase({-FreeOf(l), it->second});
-  l.runs.erase(run);
-  free_.insert({-FreeOf(l), it->second});
+  if (l.relieved.erase(run) == 0) {
+    if (FreeOf(l) > 0) free_.erase({-FreeOf(l), it->second});
+    l.runs.erase(run);
+    free_.insert({-FreeOf(l), it->second});
+    --holding_;
+  }
   run_learner_.erase(it);
   return true;
 }
@@ -85,7 +105,7 @@ size_t SlotPool::ApproxBytes() const {
   constexpr size_t kHashNode = 32; // hash node: next pointer, cached hash, allocator header
   size_t n = sizeof(*this);
   for (const auto& [id, l] : learners_) {
-    n += kNode + sizeof(id) + sizeof(l) + l.runs.size() * (kNode + sizeof(int64_t));
+    n += kNode + sizeof(id) + sizeof(l) + (l.runs.size() + l.relieved.size()) * (kNode + sizeof(int64_t));
   }
   for (const auto& [host, ids] : by_host_) n += kNode + sizeof(host) + sizeof(ids) + ids.size() * (kNode + sizeof(std::string));
   n += free_.size() * (kNode + sizeof(std::pair<int, std::string>));

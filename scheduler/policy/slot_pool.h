@@ -3,7 +3,10 @@
 // the next run by PlaceRuns' rule (most free slots first, ties to the smallest learner id), so load
 // spreads evenly and a learner that comes back, having every slot free, is filled first.
 //
-// Cost: Acquire, Release and AddLearner are O(log L) in the number of learners; removing a learner
+// A run whose training is over only waits for its evaluations (inference, no gradient steps): it
+// stays hosted on its learner but gives its slot back (Relieve), so the slot takes the next run.
+//
+// Cost: Acquire, Release, Relieve and AddLearner are O(log L) in the number of learners; removing a learner
 // or a host is O(log L + the runs it hosted). Nothing scans the cluster.
 //
 // Thread safety: none; the scheduler's loop owns it.
@@ -27,7 +30,8 @@ class SlotPool {
   // A learner with `slots` slots on `host`. InvalidArgument for an empty id or host or slots < 1;
   // AlreadyExists if a learner with this id is present (remove it first when it restarted).
   Status AddLearner(const std::string& id, const std::string& host, int slots);
-  // Removes a learner (it went away); returns the runs it hosted, ascending. Empty if unknown.
+  // Removes a learner (it went away); returns the runs it hosted (relieved ones too), ascending.
+  // Empty if unknown.
   std::vector<int64_t> RemoveLearner(const std::string& id);
   // Removes every learner on `host`; returns the runs they hosted, ascending.
   std::vector<int64_t> RemoveHost(const std::string& host);
@@ -35,8 +39,11 @@ class SlotPool {
   // Puts `run` on the learner with the most free slots and returns its id; nullopt when every slot
   // is taken. A run already hosted is a caller bug (dies).
   std::optional<std::string> Acquire(int64_t run);
-  // Frees the slot `run` holds (it finished or moves); false if it holds none.
+  // Takes `run` off its learner (it finished or moves), freeing its slot if it still holds one;
+  // false if it is not hosted.
   bool Release(int64_t run);
+  // `run` stays on its learner without holding a slot; false if it is not hosted or holds none.
+  bool Relieve(int64_t run);
 
   // The learner hosting `run`, or nullptr.
   const std::string* LearnerOf(int64_t run) const;
@@ -46,8 +53,9 @@ class SlotPool {
 
   size_t learners() const { return learners_.size(); }
   int total_slots() const { return total_slots_; }
-  int free_slots() const { return total_slots_ - static_cast<int>(run_learner_.size()); }
-  size_t hosted() const { return run_learner_.size(); }
+  int free_slots() const { return total_slots_ - holding_; }
+  size_t hosted() const { return run_learner_.size(); }  // relieved runs included
+  int holding() const { return holding_; }              // runs holding a slot
 
   // Bytes held by the pool (an estimate from element and node sizes).
   size_t ApproxBytes() const;
@@ -56,7 +64,8 @@ class SlotPool {
   struct Learner {
     std::string host;
     int slots = 0;
-    std::set<int64_t> runs;
+    std::set<int64_t> runs;      // holding a slot
+    std::set<int64_t> relieved;  // hosted, holding none
   };
   int FreeOf(const Learner& l) const { return l.slots - static_cast<int>(l.runs.size()); }
 
@@ -65,7 +74,7 @@ class SlotPool {
   // (-free slots, id) of every learner with a free slot: begin() is the next slot to fill.
   std::set<std::pair<int, std::string>> free_;
   std::unordered_map<int64_t, std::string> run_learner_;
-  int total_slots_ = 0;
+  int total_slots_ = 0, holding_ = 0;
 };
 
 }  // namespace btrl::scheduler

@@ -62,5 +62,26 @@ TEST(SlotPoolTest, AReleasedSlotIsReusedAndBadLearnersAreRefusedWithTheirName) {
   EXPECT_FALSE(pool.AddLearner("l3", "", 1).ok());
 }
 
+TEST(SlotPoolTest, ARelievedRunStaysOnItsLearnerAndItsSlotTakesTheNextRun) {
+  SlotPool pool;
+  ASSERT_TRUE(pool.AddLearner("l1", "h1", 1).ok());
+  ASSERT_EQ(pool.Acquire(1).value(), "l1");
+  EXPECT_FALSE(pool.Acquire(2).has_value());
+  EXPECT_TRUE(pool.Relieve(1));
+  EXPECT_FALSE(pool.Relieve(1)) << "it holds no slot any more";
+  EXPECT_EQ(*pool.LearnerOf(1), "l1");
+  EXPECT_EQ(pool.free_slots(), 1);
+  ASSERT_EQ(pool.Acquire(2).value(), "l1");
+  EXPECT_EQ(pool.hosted(), 2u);
+  EXPECT_EQ(pool.holding(), 1);
+  EXPECT_TRUE(pool.Release(1));
+  EXPECT_EQ(pool.free_slots(), 0) << "releasing a relieved run frees nothing";
+  ASSERT_TRUE(pool.Relieve(2));
+  ASSERT_TRUE(pool.Acquire(3).has_value());
+  EXPECT_EQ(pool.RemoveLearner("l1"), (std::vector<int64_t>{2, 3})) << "relieved runs go with their learner";
+  EXPECT_EQ(pool.holding(), 0);
+  EXPECT_EQ(pool.free_slots(), 0);
+}
+
 }  // namespace
 }  // namespace btrl::scheduler

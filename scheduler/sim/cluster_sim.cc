@@ -105,6 +105,7 @@ struct RunSim {
   std::vector<uint64_t> flights;    // every lease of it the simulation has out
   int64_t db_next = 0, db_curve_next = 0;  // the results database's view
   int finished = 0;
+  bool holding = false;             // holds a slot of a live learner (placed, training not over)
 };
 
 struct Flight {
@@ -167,6 +168,10 @@ class Sim {
   void ApplyDisplaced(const Displaced& d, bool mass, bool learner_host);
   void ApplyDecisions(const Decisions& d);
   void ApplySettlement(int64_t run, const Settlement& s);
+  void Unhold(RunSim& r) {
+    occupied_ -= r.holding;
+    r.holding = false;
+  }
   void EndFlight(uint64_t lease);
   void SetRunning(RunSim& r, int delta);
 
@@ -294,7 +299,9 @@ void Sim::ApplyDecisions(const Decisions& d) {
     r.learner_host = h;
     if (!hosts_[h].alive) continue;  // the scheduler does not know yet: it never loads
     hosts_[h].runs.insert(p.run);
-    ++occupied_;
+    // A run placed for its evaluations only holds no slot (the policy relieves it at once).
+    r.holding = p.resume_episode < r.shape.episodes;
+    occupied_ += r.holding;
     Event e{Ev::kRunLoaded, h, hosts_[h].gen, p.run, p.epoch};
     q_.Push(now_ + o_.net_s + (p.resume_episode > 0 ? o_.resume_s : o_.load_s), e);
   }
@@ -324,6 +331,10 @@ void Sim::ApplyDecisions(const Decisions& d) {
 
 void Sim::ApplySettlement(int64_t run, const Settlement& s) {
   RunSim& r = runs_[run];
+  for (const Lease& l : s.ended) EndFlight(l.id);
+  if (r.holding && policy_.Progress(run) != nullptr && policy_.Progress(run)->train_done() >= r.shape.episodes) {
+    Unhold(r);  // training over: the slot takes the next run while this one evaluates
+  }
   for (const Commit& c : s.commits) {
     for (const TrainResult& t : c.episodes) {
       if (t.episode != r.db_next) {
@@ -354,7 +365,8 @@ void Sim::ApplySettlement(int64_t run, const Settlement& s) {
     Violation("run " + std::to_string(run) + " finished with an incomplete curve");
   }
   if (!r.flights.empty()) Violation("run " + std::to_string(run) + " finished with episodes still out");
-  if (r.learner_host >= 0 && hosts_[r.learner_host].runs.erase(run) > 0) --occupied_;
+  if (r.learner_host >= 0) hosts_[r.learner_host].runs.erase(run);
+  Unhold(r);
   r.learner_host = -1;
   if (!mass_done_ && o_.mass_at >= 0 && rep_.runs_finished >= o_.mass_at * o_.runs) {
     mass_done_ = true;
@@ -366,7 +378,8 @@ void Sim::ApplyDisplaced(const Displaced& d, bool mass, bool learner_host) {
   for (const Lease& l : d.leases) EndFlight(l.id);
   for (int64_t run : d.runs) {
     RunSim& r = runs_[run];
-    if (r.learner_host >= 0 && hosts_[r.learner_host].runs.erase(run) > 0) --occupied_;
+    if (r.learner_host >= 0) hosts_[r.learner_host].runs.erase(run);
+    Unhold(r);
     r.learner_host = -1;
     if (mass) mass_runs_.insert(run);
     auto it = mass_items_.find(run);  // its items go out again only after it is placed again
@@ -397,7 +410,7 @@ void Sim::HostDown(int h, double down_s, bool mass) {
   if (host.learner) {
     live_slots_ -= o_.slots_per_host;
     for (int64_t run : host.runs) {
-      --occupied_;
+      Unhold(runs_[run]);
       for (uint64_t l : runs_[run].flights) {
         Flight& f = flights_.at(l);
         if (f.live) {
