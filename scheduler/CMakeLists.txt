@@ -1,6 +1,6 @@
 # scheduler/policy: the sweep scheduler's pure parts (run progress and commits, placement), no DDS,
 # no SQLite. scheduler/app: `btrl scheduler`, the DDS process and single database writer.
-add_library(btrl_scheduler_policy policy/run_progress.cc policy/placement.cc policy/slot_pool.cc
+add_library(btrl_scheduler_policy policy/run_progress.cc policy/slot_pool.cc
   policy/lease_table.cc policy/ready_queue.cc policy/placement_policy.cc)
 target_link_libraries(btrl_scheduler_policy PUBLIC btrl_common)
 btrl_test(NAME scheduler_policy_test SOURCES policy/run_progress_test.cc LIBS btrl_scheduler_policy)

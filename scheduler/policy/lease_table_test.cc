@@ -61,5 +61,30 @@ TEST(LeaseTableTest, AWorkerThatComesBackIsIdleAgainAndEndingARunFreesItsWorkers
   EXPECT_EQ(t.AddWorker("", "h1").code(), StatusCode::kInvalidArgument);
 }
 
+TEST(LeaseTableTest, AGrantInAPoolGoesToAWorkerServingItAndTakesItOutOfEveryPool) {
+  LeaseTable t(uint64_t{3} << 32);
+  const uint32_t a = t.PoolId("a"), b = t.PoolId("b");
+  ASSERT_TRUE(t.AddWorker("ab", "h1", {"a", "b"}).ok());
+  ASSERT_TRUE(t.AddWorker("b", "h2", {"b"}).ok());
+  EXPECT_EQ(t.idle(a), 1u);
+  EXPECT_EQ(t.idle(b), 2u);
+  EXPECT_EQ(t.idle(), 2u);
+  const Lease first = t.Grant(b, 1, 1, kTrain0, 5.0);
+  EXPECT_EQ(first.worker, "ab") << "idle longest in pool b";
+  EXPECT_EQ(first.granted_at, 5.0);
+  EXPECT_EQ(first.id, (uint64_t{3} << 32) ^ 1) << "salted id";
+  EXPECT_FALSE(t.HasIdle(a)) << "the worker of pool a is busy in pool b";
+  EXPECT_EQ(t.LeaseOf("ab")->id, first.id);
+  EXPECT_EQ(t.LeaseOf("b"), nullptr);
+  EXPECT_EQ(t.Grant(b, 2, 1, kTrain0).worker, "b");
+  ASSERT_TRUE(t.End(first.id).has_value());
+  EXPECT_TRUE(t.HasIdle(a));
+  EXPECT_EQ(t.LeaseIdsOf(2).size(), 1u);
+  EXPECT_EQ(t.RemoveWorker("ab").size(), 0u);
+  EXPECT_FALSE(t.HasIdle(a));
+  EXPECT_FALSE(t.HasIdle(t.PoolId("never served")));
+  EXPECT_EQ(t.AddWorker("c", "h3", {}).code(), StatusCode::kInvalidArgument);
+}
+
 }  // namespace
 }  // namespace btrl::scheduler

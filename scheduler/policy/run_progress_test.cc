@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include "scheduler/policy/placement.h"
 
 namespace btrl::scheduler {
 namespace {
@@ -120,15 +119,6 @@ TEST(RunProgressTest, RewindingForgetsResultsHeldAheadOfTheWindow) {
   p.Leased({WorkKind::kTrain, 1, 0});
   ASSERT_TRUE(p.CompleteTrain(Train(0)));
   EXPECT_EQ(p.train_done(), 1) << "the result held before the rewind is gone";
-}
-
-TEST(PlacementTest, FillsFreeSlotsEvenlyAndStopsWhenFull) {
-  auto placed = PlaceRuns({1, 2, 3, 4, 5}, {{"a", 2, 0}, {"b", 2, 1}});
-  ASSERT_EQ(placed.size(), 3u);
-  EXPECT_EQ(placed[0].second, "a");
-  EXPECT_EQ(placed[1].second, "a");  // a: 1 free, b: 1 free -> a by id
-  EXPECT_EQ(placed[2].second, "b");
-  EXPECT_TRUE(PlaceRuns({1}, {{"a", 1, 1}}).empty());
 }
 
 }  // namespace

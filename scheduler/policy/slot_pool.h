@@ -1,6 +1,6 @@
 // SlotPool: the learner slots of a sweep, kept incrementally. It knows which learners exist, the
 // host each runs on, how many slots each offers and which runs each hosts, and picks the slot for
-// the next run by PlaceRuns' rule (most free slots first, ties to the smallest learner id), so load
+// the next run by one rule (most free slots first, ties to the smallest learner id), so load
 // spreads evenly and a learner that comes back, having every slot free, is filled first.
 //
 // A run whose training is over only waits for its evaluations (inference, no gradient steps): it

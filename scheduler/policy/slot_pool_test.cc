@@ -2,12 +2,11 @@
 
 #include <gtest/gtest.h>
 
-#include "scheduler/policy/placement.h"
 
 namespace btrl::scheduler {
 namespace {
 
-TEST(SlotPoolTest, FillsTheLearnerWithMostFreeSlotsFirstTiesByIdAsPlaceRuns) {
+TEST(SlotPoolTest, FillsTheLearnerWithMostFreeSlotsFirstTiesById) {
   SlotPool pool;
   ASSERT_TRUE(pool.AddLearner("b", "host-b", 2).ok());
   ASSERT_TRUE(pool.AddLearner("a", "host-a", 2).ok());
@@ -15,8 +14,6 @@ TEST(SlotPoolTest, FillsTheLearnerWithMostFreeSlotsFirstTiesByIdAsPlaceRuns) {
   std::vector<std::string> got;
   for (int64_t run = 1; run <= 7; ++run) got.push_back(pool.Acquire(run).value());
   EXPECT_EQ(got, (std::vector<std::string>{"c", "a", "b", "c", "a", "b", "c"}));
-  const auto legacy = PlaceRuns({1, 2, 3, 4, 5, 6, 7}, {{"b", 2, 0}, {"a", 2, 0}, {"c", 3, 0}});
-  for (size_t i = 0; i < legacy.size(); ++i) EXPECT_EQ(legacy[i].second, got[i]) << "run " << legacy[i].first;
   EXPECT_FALSE(pool.Acquire(8).has_value()) << "every slot is taken";
   EXPECT_EQ(pool.free_slots(), 0);
 }

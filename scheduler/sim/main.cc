@@ -24,11 +24,10 @@ int g_cpu_clock = 0;
 void PrintServiceLoops(const SimOptions& o) {
   btrl::scheduler::sim::ServiceLoopSize size{o.learner_hosts, o.slots_per_host, o.worker_hosts * o.workers_per_host, o.runs};
   const auto c = btrl::scheduler::sim::MeasureServiceLoops(size);
-  std::printf("today's scheduler_service.cc scans at this size (emulated, same containers, CPU time): LearnerStatus %.1f us "
-              "(x %d learners x 4/s), Place %.1f us (x 10/s), CommitReady %.1f us + Assign %.1f us per loop pass;\n"
-              "  = %.1f%% of a core at 50 loop passes/s, %.1f%% at 500/s\n",
-              c.learner_status_us, o.learner_hosts, c.place_us, c.commit_ready_us, c.assign_idle_us,
-              100 * c.cpu_share(50), 100 * c.cpu_share(500));
+  std::printf("scheduler_service.cc's own walks around the policy at this size (emulated, same containers, CPU time): "
+              "CheckStalls %.1f us (x 10/s), CheckLiveness %.1f us (x 10/s), PublishStatus %.1f us (x 2/s);\n"
+              "  = %.2f%% of a core\n",
+              c.stalls_us, c.liveness_us, c.status_us, 100 * c.cpu_share());
 }
 
 struct Flag {
@@ -94,7 +93,7 @@ std::map<std::string, Flag> Flags(SimOptions* o) {
       {"sample-s", Num(&o->sample_s, "utilisation sample period (s; 0: ~25 samples)")},
       {"time-limit", Num(&o->time_limit_factor, "give up after this many ideal makespans")},
       {"cpu-clock", Num(&g_cpu_clock, "1: time policy calls with the thread's CPU clock (immune to preemption)")},
-      {"service-loops", Num(&g_service_loops, "1: also time today's scheduler_service.cc scans at this size; 2: only that")},
+      {"service-loops", Num(&g_service_loops, "1: also time the scheduler service's own walks at this size; 2: only that")},
   };
 }
 

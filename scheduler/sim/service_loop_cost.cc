@@ -1,24 +1,32 @@
 #include "scheduler/sim/service_loop_cost.h"
 
+#include <algorithm>
 #include <ctime>
 #include <map>
-#include <memory>
 #include <string>
 #include <vector>
 
-#include "scheduler/policy/run_progress.h"
+#include "scheduler/policy/placement_policy.h"
 
 namespace btrl::scheduler::sim {
 namespace {
 
-// The fields of scheduler_service.cc's RunState that its loops read.
+// The fields of scheduler_service.cc's RunState, WorkerState and LearnerView that its walks read.
 struct RunStateLite {
-  int64_t id = 0, sweep_id = 1;
-  std::unique_ptr<RunProgress> progress;
-  enum Phase { kPending, kPlaced, kDone } phase = kPending;
-  std::string learner;
-  uint64_t epoch = 0;
-  bool ready = false;
+  enum Phase { kActive, kStopped, kDone, kFailed } phase = kActive;
+  int64_t episodes = 2000;
+  int64_t train_seen = -1;
+  double train_moved_at = 0, stall_logged_at = 0;
+};
+struct WorkerLite {
+  double last_seen = 0, busy = 0;
+  uint64_t episodes_done = 0;
+  bool alive = true;
+};
+struct LearnerLite {
+  double last_seen = 0;
+  int slots = 4;
+  std::map<int64_t, uint64_t> hosted;
 };
 
 // This thread's CPU time: a loaded machine's preemption does not count.
@@ -39,81 +47,70 @@ volatile int64_t sink = 0;  // keeps the walks from being optimised away
 
 }  // namespace
 
-double ServiceLoopCost::cpu_share(double passes_per_s) const {
-  return (learner_status_us * 4.0 * learners + place_us * 10.0 + (commit_ready_us + assign_idle_us) * passes_per_s) * 1e-6;
-}
-
 ServiceLoopCost MeasureServiceLoops(const ServiceLoopSize& size) {
+  // A policy in the state of a sweep in full swing: every slot holds a loaded run with its
+  // training episode out, the other runs wait.
+  PlacementPolicy policy;
   std::map<int64_t, RunStateLite> runs;
-  std::vector<std::string> learners;
-  for (int l = 0; l < size.learners; ++l) learners.push_back("learner" + std::to_string(l));
+  std::map<std::string, WorkerLite> workers;
+  std::map<std::string, LearnerLite> learners;
   const RunShape shape{2000, 20, 10, 20};
-  // Every slot holds a run with its training episode out (nothing else ready); the rest wait.
-  int placed = 0;
-  for (int64_t r = 0; r < size.runs; ++r) {
-    RunStateLite& s = runs[r];
-    s.id = r;
-    s.progress = std::make_unique<RunProgress>(shape, 0, std::vector<CurveResult>{});
-    if (placed < size.learners * size.slots) {
-      s.phase = RunStateLite::kPlaced;
-      s.learner = learners[placed % size.learners];
-      s.ready = true;
-      s.progress->Leased({WorkKind::kEvalCurve, 0, 0});
-      for (int c = 0; c < shape.num_training; ++c) s.progress->Leased({WorkKind::kEvalCurve, 0, c});
-      s.progress->Leased({WorkKind::kTrain, 0, 0});
-      ++placed;
-    }
+  for (int l = 0; l < size.learners; ++l) {
+    const std::string id = "learner" + std::to_string(l);
+    (void)policy.AddLearner(id, "host" + std::to_string(l), size.slots);
+    learners[id].slots = size.slots;
   }
-  const int reps_walk = std::max(1, 2000000 / std::max(1, size.runs));
+  for (int w = 0; w < size.workers; ++w) {
+    const std::string id = "worker" + std::to_string(w);
+    (void)policy.AddWorker(id, "whost" + std::to_string(w / 10));
+    workers[id];
+  }
+  for (int64_t r = 0; r < size.runs; ++r) {
+    (void)policy.AddRun(r, shape);
+    runs[r];
+  }
+  const Decisions d = policy.Decide();
+  for (const PlaceDecision& p : d.placements) {
+    policy.RunLoaded(p.run, p.epoch);
+    learners[p.learner].hosted[p.run] = p.epoch;
+  }
+  policy.Decide();
+  const int reps = std::max(1, 2000000 / std::max(1, size.runs + size.workers));
   ServiceLoopCost c;
-  c.learners = size.learners;
-  // Handle(LearnerStatus): for every run, if placed on this learner and not ready, look it up.
-  c.learner_status_us = TimeUs([&] {
-    int64_t n = 0;
-    for (auto& [id, r] : runs) n += r.phase == RunStateLite::kPlaced && r.learner == learners[0] && !r.ready;
-    sink = sink + n;
-  }, reps_walk);
-  // Place(): the pending scan, then for every learner a count of its runs over all runs.
-  c.place_us = TimeUs([&] {
-    std::vector<int64_t> pending;
-    for (auto& [id, r] : runs) {
-      if (r.phase == RunStateLite::kPending && r.progress != nullptr) pending.push_back(id);
-    }
-    int64_t n = 0;
-    for (const std::string& l : learners) {
-      int hosted = 0;
-      for (const auto& [rid, r] : runs) hosted += r.phase == RunStateLite::kPlaced && r.learner == l;
-      n += hosted;
-    }
-    sink = sink + n + static_cast<int64_t>(pending.size());
-  }, std::max(1, reps_walk / std::max(1, size.learners)));
-  // CommitReady(): TakeCommit and Finished on every live run, then the sweep's all-done check.
-  std::vector<int64_t> sweep_runs;
-  for (const auto& [id, r] : runs) sweep_runs.push_back(id);
-  c.commit_ready_us = TimeUs([&] {
+  // CheckStalls: every run; an active one's progress from the policy.
+  c.stalls_us = TimeUs([&] {
     int64_t n = 0;
     for (auto& [id, r] : runs) {
-      if (r.progress == nullptr) continue;
-      while (auto cm = r.progress->TakeCommit()) ++n;
-      n += r.progress->Finished();
-    }
-    bool all = true;
-    for (int64_t id : sweep_runs) all = all && runs[id].phase == RunStateLite::kDone;
-    sink = sink + n + all;
-  }, reps_walk);
-  // Assign() when nothing is ready: the ready scan, then the first idle worker tries every ready
-  // run twice (evaluation pass, training pass) before giving up.
-  c.assign_idle_us = TimeUs([&] {
-    std::vector<RunStateLite*> ready;
-    for (auto& [id, r] : runs) {
-      if (r.phase == RunStateLite::kPlaced && r.ready) ready.push_back(&r);
-    }
-    int64_t n = 0;
-    for (int pass = 0; pass < 2; ++pass) {
-      for (RunStateLite* r : ready) n += static_cast<int64_t>(r->progress->Ready(1).size());
+      const RunProgress* p = r.phase == RunStateLite::kActive ? policy.Progress(id) : nullptr;
+      const int64_t done = p != nullptr ? p->train_done() : -1;
+      if (p == nullptr || !policy.IsLoaded(id) || done != r.train_seen || done == r.episodes) {
+        r.train_seen = done;
+        r.train_moved_at = 1;
+        continue;
+      }
+      n += r.train_moved_at < 0;
     }
     sink = sink + n;
-  }, reps_walk);
+  }, reps);
+  // CheckLiveness: every worker and learner against its timeout.
+  c.liveness_us = TimeUs([&] {
+    int64_t n = 0;
+    for (auto& [id, w] : workers) n += w.alive && 1.0 - w.last_seen > 2.0;
+    for (auto& [id, l] : learners) n += 1.0 - l.last_seen > 3.0;
+    sink = sink + n;
+  }, reps);
+  // PublishStatus: the slot and worker lists, then per run its phase, placement and progress.
+  c.status_us = TimeUs([&] {
+    int64_t n = 0;
+    for (const auto& [id, l] : learners) n += l.slots + static_cast<int64_t>(l.hosted.size());
+    for (const auto& [id, w] : workers) n += w.alive + static_cast<int64_t>(w.episodes_done);
+    for (const auto& [id, r] : runs) {
+      n += r.phase == RunStateLite::kActive && policy.IsPlaced(id);
+      const RunProgress* p = r.phase == RunStateLite::kActive ? policy.Progress(id) : nullptr;
+      if (p != nullptr) n += p->train_done() + r.episodes;
+    }
+    sink = sink + n;
+  }, reps);
   return c;
 }
 

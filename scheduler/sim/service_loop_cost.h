@@ -1,11 +1,14 @@
-// ServiceLoopCost: what the scans in today's scheduler/app/scheduler_service.cc cost at a given
-// cluster size. The service keeps its runs in one std::map and, instead of the incremental
-// structures of PlacementPolicy, walks all of them: on every learner status message (each learner
-// sends 4 per second), in Place() (10 per second; for every learner it counts that learner's runs
-// over all runs), and on every pass of its loop in CommitReady() and Assign(). This measures those
-// walks over the same containers and element types (RunProgress included), so the report can say at
-// which size the service, rather than the policy, stops keeping up. It emulates the loops' shape;
-// it does not run the service (which needs DDS and SQLite). Times are this thread's CPU time.
+// ServiceLoopCost: what the walks left in scheduler/app/scheduler_service.cc around its
+// PlacementPolicy cost at a given cluster size. Placement and assignment are the policy's (timed
+// by the simulation itself); what the service still does by walking its own maps is
+//   CheckStalls    every run, 10 times a second (a placed run whose training has not moved);
+//   CheckLiveness  every worker and learner, 10 times a second (heartbeat timeouts);
+//   PublishStatus  every run of every sweep and every worker and learner, twice a second (the
+//                  sweep status sample and the status file).
+// This measures those walks over the same container and element types, with a real policy holding
+// the runs (the service asks it for each run's progress), so the report can say at which size the
+// service, rather than the policy, stops keeping up. It emulates the walks' shape; it does not run
+// the service (which needs DDS and SQLite). Times are this thread's CPU time.
 //
 // Thread safety: reentrant.
 #pragma once
@@ -22,14 +25,11 @@ struct ServiceLoopSize {
 };
 
 struct ServiceLoopCost {
-  double learner_status_us = 0;  // one LearnerStatus message: a walk over every run
-  double place_us = 0;           // one Place(): pending scan + hosted count per learner
-  double commit_ready_us = 0;    // one CommitReady() with nothing to commit
-  double assign_idle_us = 0;     // one Assign() when no run has work ready (the common pass)
-  // CPU share of one core at the service's rates: LearnerStatus 4/s per learner, Place 10/s, and
-  // CommitReady + Assign once per loop pass at `passes_per_s`.
-  double cpu_share(double passes_per_s) const;
-  int learners = 0;
+  double stalls_us = 0;    // one CheckStalls pass
+  double liveness_us = 0;  // one CheckLiveness pass
+  double status_us = 0;    // one PublishStatus walk (runs, workers, learners; no serialisation)
+  // CPU share of one core at the service's rates (10/s, 10/s, 2/s).
+  double cpu_share() const { return (stalls_us * 10 + liveness_us * 10 + status_us * 2) * 1e-6; }
 };
 
 ServiceLoopCost MeasureServiceLoops(const ServiceLoopSize& size);
