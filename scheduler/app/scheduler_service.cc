@@ -69,6 +69,9 @@ struct RunState {
   std::map<int64_t, dds::ChunkAssembly> chunks;  // by episodes_done
   std::map<WorkItem, int> failures;
   std::string last_error;
+  // The placement last sent and when: sent again while its learner does not confirm it.
+  std::optional<PlaceDecision> placement;
+  double placed_at = 0;
   // The stall watch (CheckStalls): when train_done last moved, and its value then.
   double train_moved_at = 0;
   int64_t train_seen = -1;
@@ -118,6 +121,7 @@ struct LearnerView {
   double last_seen = 0;
   int slots = 0;
   bool registered = false;  // in the placement policy
+  int statuses = 0;         // heard since it (re)appeared
   double steps_per_s = 0;
   double busy = 0;
   std::map<int64_t, uint64_t> hosted;  // run -> epoch, as it reports
@@ -174,9 +178,12 @@ class SchedulerService::Impl {
   void DropStaleRuns(const std::string& id, LearnerView& l);
   void SendDrop(const std::string& learner, int64_t run, uint64_t epoch);
   // Logs a placed run whose training has not moved for kStallS: what the scheduler has out, and
-  // how far its learner says it is (a disagreement between the two shows there).
+  // how far its learner says it is (a disagreement between the two shows there). A placement its
+  // learner has not confirmed for kPlacementUnseenS is sent again (a sample can be lost while the
+  // learner's reader is still being matched; the learner ignores a placement it already has).
   void CheckStalls(double now);
   static constexpr double kStallS = 10.0;
+  static constexpr double kPlacementUnseenS = 10.0;
   // A live worker whose status does not show the lease it was sent this long ago never got it.
   static constexpr double kLeaseUnseenS = 3.0;
   void LoseLearner(const std::string& id, const std::string& why);
@@ -527,7 +534,9 @@ void SchedulerService::Impl::Handle(const msg::LearnerStatus& s) {
   l.slots = s.slots();
   l.steps_per_s = s.gradient_steps_per_s();
   l.busy = s.busy_fraction();
-  if (!l.registered) {
+  // Placed on from its second status on (a quarter second later): by then its other readers have
+  // matched too, so the first placement is not sent before the learner can hear it.
+  if (!l.registered && ++l.statuses >= 2) {
     // One learner process per host in a cluster; a host-less status (a hand-made client) is
     // still one place of its own.
     const std::string host = s.host().to_string().empty() ? id : s.host().to_string();
@@ -741,6 +750,25 @@ void SchedulerService::Impl::DropStaleRuns(const std::string& id, LearnerView& l
 
 void SchedulerService::Impl::CheckStalls(double now) {
   for (auto& [id, r] : runs_) {
+    if (r.phase == RunState::kActive && r.placement.has_value() && policy_.EpochOf(id) == r.placement->epoch &&
+        !policy_.IsLoaded(id) && now - r.placed_at > kPlacementUnseenS) {
+      std::string reports = "nothing (not heard)";
+      if (auto lv = learners_.find(r.placement->learner); lv != learners_.end()) {
+        reports.clear();
+        for (const auto& [run, epoch] : lv->second.hosted) {
+          reports += (reports.empty() ? "" : ", ") + std::to_string(run) + "@" + std::to_string(epoch);
+        }
+        if (reports.empty()) reports = "no runs";
+      }
+      BTRL_LOG(WARNING) << "scheduler: run " << id << " placement " << r.placement->epoch << " on learner "
+                        << r.placement->learner << " not confirmed " << static_cast<int>(now - r.placed_at)
+                        << " s after it was sent (the learner reports " << reports << "); sending it again";
+      if (Status st = SendPlacement(r, *r.placement); !st.ok()) {
+        FailRun(r, st.message());
+        continue;
+      }
+      r.placed_at = now;
+    }
     const RunProgress* p = r.phase == RunState::kActive ? policy_.Progress(id) : nullptr;
     const int64_t done = p != nullptr ? p->train_done() : -1;
     if (p == nullptr || !policy_.IsLoaded(id) || done != r.train_seen || done == r.options.episodes) {
@@ -834,6 +862,8 @@ void SchedulerService::Impl::Apply(const Decisions& d) {
       FailRun(r, s.message());
       continue;
     }
+    r.placement = p;
+    r.placed_at = service::MonotonicSeconds();
     if (!r.started) {
       if (Status s = store_->MarkRunStarted(r.id); !s.ok()) BTRL_LOG(WARNING) << "scheduler: run " << r.id << ": " << s;
       r.started = true;

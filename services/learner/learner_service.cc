@@ -360,6 +360,17 @@ void LearnerService::Impl::OnPlacement(const msg::RunPlacement& p) {
     if (waiting != waiting_.end() && (p.run_epoch() == 0 || waiting->second->epoch == p.run_epoch())) waiting_.erase(waiting);
     return;
   }
+  {
+    std::lock_guard<std::mutex> lock(route_mu_);
+    // The same placement again (the scheduler sends it again when this learner has not reported
+    // it for a while): one already running or waiting for its checkpoint here stays as it is.
+    auto e = epochs_.find(p.run_id());
+    auto w = waiting_.find(p.run_id());
+    if ((e != epochs_.end() && e->second == p.run_epoch() && route_.contains(p.run_id())) ||
+        (w != waiting_.end() && w->second->epoch == p.run_epoch())) {
+      return;
+    }
+  }
   config::SweepConfig cell;
   if (!cell.ParseFromArray(p.run_options().data(), static_cast<int>(p.run_options().size()))) {
     Warn("placement of run " + std::to_string(p.run_id()) + ": run options do not parse");

@@ -150,6 +150,9 @@ if ip netns exec "$P-one" timeout 150 "$BTRL" sweep launch "$T/sweep.pbtxt" --wa
   log "one-host sweep: ${ONE_S} s"
 else
   fail "one-host sweep: $(tail -3 "$T/one.err") / $(tail -3 "$T/up.log")"
+  for f in scheduler learner worker-0 worker-1; do  # what the processes said, for the diagnosis
+    echo "     --- $f.log (last 15 lines)"; tail -15 "$T/one.db.logs/$f.log" 2>/dev/null | sed 's/^/     /'
+  done
 fi
 kill -TERM "$UP" 2>/dev/null
 wait "$UP" 2>/dev/null
