@@ -121,11 +121,11 @@ TEST(PivotingTreeTest, HasThreeLearnedActionsAndFiveComponents) {
   EXPECT_EQ(a[0].node_id, "MoveRelative");
   EXPECT_EQ(a[1].node_id, "MoveRelative");
   EXPECT_EQ(a[2].node_id, "MoveToX");
-  ExpectComponent(a[0].components[0], "dx", 0.00, 0.05);
-  ExpectComponent(a[0].components[1], "dz", 0.04, 0.16);
-  ExpectComponent(a[1].components[0], "dx", 0.04, 0.12);
+  ExpectComponent(a[0].components[0], "dx", 0.01, 0.05);
+  ExpectComponent(a[0].components[1], "dz", 0.06, 0.16);
+  ExpectComponent(a[1].components[0], "dx", 0.08, 0.18);
   ExpectComponent(a[1].components[1], "dz", 0.00, 0.10);
-  ExpectComponent(a[2].components[0], "dz", -0.05, 0.05);
+  ExpectComponent(a[2].components[0], "dz", -0.02, 0.05);
 }
 
 TEST(DeployTreesTest, EveryShippedTreeLoads) {
