@@ -30,7 +30,7 @@ constexpr const char* kUsage =
     "  query     results database: sweeps, runs, curves, evals, episodes, aggregates (read-only)\n"
     "  sql       one read-only SQL statement on a results database\n"
     "  db        results database maintenance: check, backup, migrate\n"
-    "  report    Table 1, Fig. 4a/4b and an index.html of one sweep (read-only)\n"
+    "  report    Table 1 or 2, Fig. 4a/4b and an index.html of one or more sweeps (read-only)\n"
     "  pki       DDS-Security: a sweep's CA, identities per role, signed permissions, revocation\n"
     "  scheduler | learner | worker   the service's processes (what `btrl up` starts);\n"
     "            `worker --hardware --robot ID` attaches a robot through the robot bridge\n"

@@ -1,6 +1,7 @@
-// `btrl report --sweep ID --db FILE --out DIR`: the paper's Table 1, Fig. 4a/4b and an index.html
-// for one sweep, or several of one task as one table (services/report/report.h). A thin adapter:
-// flags in, WriteReport, a summary out.
+// `btrl report --sweep ID --db FILE --out DIR`: the paper's Table 1 (obstacle2d tasks) or Table 2
+// (pivoting), the learning curves (Fig. 4a/4b) and an index.html for one sweep, or several of one
+// task as one table (services/report/report.h). A thin adapter: flags in, WriteReport, a summary
+// out.
 // The database is opened read-only, so a report can be taken while the sweep still runs.
 #include <cstdio>
 
@@ -18,7 +19,7 @@ int ReportCommand(const std::vector<std::string>& args) {
   f.String("db", &db, "the results database (read-only; never created)");
   f.String("sweep", &sweeps,
            "the sweep id (btrl query sweeps lists them), or ids A,B,... of one task reported as one table "
-           "(Table 1's columns run as separate sweeps); required");
+           "(Table 1's columns, or Table 2's rows, run as separate sweeps); required");
   f.String("out", &out, "the report directory (created; its report files are replaced); required");
   f.String("gnuplot", &gnuplot, "the gnuplot program that draws the figures");
   f.Bool("no-figures", &no_figures, "write the figure data and scripts but do not run gnuplot");

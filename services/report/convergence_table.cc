@@ -48,7 +48,7 @@ std::string ConvergenceMarkdown(const std::vector<ConvergenceRow>& rows) {
       "| Method | K | # contexts | Seeds | Convergence of the mean curve | Per seed (mean \u00b1 std) | "
       "Seeds converged |\n| :--- | ---: | ---: | ---: | ---: | ---: | ---: |\n";
   for (const ConvergenceRow& r : rows) {
-    out += "| " + MethodLabel(r.cell.method) + " | " + std::to_string(r.cell.num_actions) + " | " +
+    out += "| " + MethodAndSetLabel(r.cell) + " | " + std::to_string(r.cell.num_actions) + " | " +
            std::to_string(r.cell.num_contexts) + " | " + SeedsText(r.seeds_used, r.seeds_expected) + " | " +
            (r.seeds_used ? EpisodeText(r.mean_curve) : "\u2013") + " | " + PerSeedText(r) + " | " +
            ConvergedText(r) + " |\n";
@@ -60,14 +60,15 @@ std::string ConvergenceCsv(const std::vector<ConvergenceRow>& rows) {
   using storage::Cell;
   storage::ResultTable t;
   t.columns = {"task", "method", "num_actions", "num_contexts", "seeds_used", "seeds_expected",
-               "mean_curve_episode", "seeds_converged", "per_seed_mean", "per_seed_std"};
+               "mean_curve_episode", "seeds_converged", "per_seed_mean", "per_seed_std", "training_set"};
   auto opt = [](const std::optional<double>& v) { return v ? Cell(*v) : Cell(std::monostate{}); };
   for (const ConvergenceRow& r : rows) {
     t.rows.push_back({Cell(r.cell.task), Cell(r.cell.method), Cell(int64_t{r.cell.num_actions}),
                       Cell(int64_t{r.cell.num_contexts}), Cell(int64_t{r.seeds_used}),
                       Cell(int64_t{r.seeds_expected}),
                       r.mean_curve ? Cell(int64_t{*r.mean_curve}) : Cell(std::monostate{}),
-                      Cell(int64_t{r.per_seed.finished}), opt(r.per_seed.mean), opt(r.per_seed.std)});
+                      Cell(int64_t{r.per_seed.finished}), opt(r.per_seed.mean), opt(r.per_seed.std),
+                      Cell(r.cell.training_set)});
   }
   return storage::FormatTable(t, storage::TableFormat::kCsv);
 }

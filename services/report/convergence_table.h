@@ -27,10 +27,12 @@ struct ConvergenceRow {
 std::vector<ConvergenceRow> BuildConvergenceTable(const std::vector<FigureSpec>& figures);
 
 // "| Method | K | # contexts | Seeds | Mean curve | Per seed | Converged |" rows; episodes as
-// integers, "not converged" / "–" when absent.
+// integers, "not converged" / "–" when absent. A pivoting cell's method says its training set,
+// "BT-SAC (pi_es)".
 std::string ConvergenceMarkdown(const std::vector<ConvergenceRow>& rows);
 // task, method, num_actions, num_contexts, seeds_used, seeds_expected, mean_curve_episode,
-// seeds_converged, per_seed_mean, per_seed_std (absent values empty).
+// seeds_converged, per_seed_mean, per_seed_std, training_set (absent values empty; training_set
+// empty but for pivoting cells).
 std::string ConvergenceCsv(const std::vector<ConvergenceRow>& rows);
 
 // Cell texts shared by the Markdown and HTML renderings.

@@ -18,6 +18,12 @@ th, td { padding: 3px 9px; border-bottom: 1px solid #e4e4e4; text-align: right; 
 th { background: #f3f3f3; }
 td.l, th.l { text-align: left; }
 tr.validation td { font-style: italic; border-top: 2px solid #999; }
+#table2 td, #table2 th { text-align: center; padding: 3px 6px; }
+#table2 td.l, #table2 th.l { text-align: left; }
+#table2 td.r, #table2 th.r { text-align: right; }
+#table2 td.train { background: #c6efc6; font-weight: bold; }
+tr.paper td { font-style: italic; color: #555; }
+tr.paper-first td { border-top: 2px solid #999; }
 table.meta th { text-align: left; background: none; font-weight: bold; }
 table.meta td { text-align: left; white-space: normal; }
 ul.notes li { color: #8a4b00; }
@@ -44,8 +50,10 @@ window.addEventListener('load', function () {
     img.setAttribute('data-loaded', ok ? 'true' : 'false');
     rect(img);
   });
-  var t = document.getElementById('table1');
-  if (t) rect(t);
+  ['table1', 'table2'].forEach(function (id) {
+    var t = document.getElementById(id);
+    if (t) rect(t);
+  });
   document.documentElement.setAttribute('data-images-loaded', loaded + '/' + imgs.length);
 });
 )js";
@@ -77,12 +85,49 @@ std::string Table1Html(const Table1& t) {
   return s + "</table>\n";
 }
 
+std::string Table2Html(const Table2& t) {
+  std::string s = "<table id=\"table2\">\n<tr><th class=\"l\" rowspan=\"2\">Training set</th>";
+  if (t.show_method) s += "<th class=\"l\" rowspan=\"2\">Method</th>";
+  s += "<th colspan=\"" + std::to_string(kNumBoxes) + "\">Box length [cm]</th>"
+       "<th class=\"r\" rowspan=\"2\">Boxes succeeded</th></tr>\n<tr>";
+  for (int b = 0; b < kNumBoxes; ++b) s += "<th>" + BoxCm(b) + "</th>";
+  s += "</tr>\n";
+  auto box = [](const std::string& text, bool training) {
+    return std::string(training ? "<td class=\"train\">" : "<td>") + HtmlEscape(text) + "</td>";
+  };
+  for (const Table2Row& r : t.rows) {
+    s += "<tr>" + Td(r.training_set, true);
+    if (t.show_method) s += Td(MethodLabel(r.method), true);
+    for (int b = 0; b < kNumBoxes; ++b) {
+      s += box(r.boxes_succeeded.finished ? std::to_string(r.successes[b]) + "/" +
+                                                 std::to_string(r.boxes_succeeded.finished)
+                                           : "\u2013",
+               r.training_box[b]);
+    }
+    s += "<td class=\"r\">" + HtmlEscape(BoxesSucceededText(r)) + "</td></tr>\n";
+  }
+  std::set<std::string> shown;
+  for (const Table2Row& r : t.rows) {
+    if (!r.paper || !shown.insert(r.training_set).second) continue;
+    s += std::string(shown.size() == 1 ? "<tr class=\"paper paper-first\">" : "<tr class=\"paper\">") +
+         Td("Paper: " + r.training_set, true);
+    if (t.show_method) s += Td("BT-SAC", true);
+    int successes = 0;
+    for (int b = 0; b < kNumBoxes; ++b) {
+      successes += (*r.paper)[b];
+      s += box((*r.paper)[b] ? "\u2713" : "\u2717", r.training_box[b]);
+    }
+    s += "<td class=\"r\">" + std::to_string(successes) + " / " + std::to_string(kNumBoxes) + "</td></tr>\n";
+  }
+  return s + "</table>\n";
+}
+
 std::string ConvergenceHtml(const std::vector<ConvergenceRow>& rows) {
   std::string s =
       "<table id=\"convergence\">\n<tr><th class=\"l\">Method</th><th>K</th><th># contexts</th><th>Seeds</th>"
       "<th>Convergence of the mean curve</th><th>Per seed (mean \u00b1 std)</th><th>Seeds converged</th></tr>\n";
   for (const ConvergenceRow& r : rows) {
-    s += "<tr>" + Td(MethodLabel(r.cell.method), true) + Td(std::to_string(r.cell.num_actions)) +
+    s += "<tr>" + Td(MethodAndSetLabel(r.cell), true) + Td(std::to_string(r.cell.num_actions)) +
          Td(std::to_string(r.cell.num_contexts)) + Td(SeedsText(r.seeds_used, r.seeds_expected)) +
          Td(r.seeds_used ? EpisodeText(r.mean_curve) : "\u2013") + Td(PerSeedText(r)) + Td(ConvergedText(r)) +
          "</tr>\n";
@@ -91,24 +136,30 @@ std::string ConvergenceHtml(const std::vector<ConvergenceRow>& rows) {
 }
 
 std::string RunsHtml(const SweepData& d) {
+  // A pivoting run trains on a named set and is judged by its successes, not collisions.
+  const bool pivoting = IsPivotingTask(d.Task());
   std::string s =
       "<table id=\"runs\">\n<tr><th>Run</th><th class=\"l\">Method</th><th>K</th><th># contexts</th>"
       "<th class=\"l\">Trained on</th><th>Seed index</th><th>Seed</th><th class=\"l\">Status</th><th>Attempts</th>"
-      "<th>Episodes</th><th>Wall time</th><th>Validation reward</th><th>Collisions</th><th class=\"l\">Error</th></tr>\n";
+      "<th>Episodes</th><th>Wall time</th><th>Validation reward</th><th>" +
+      std::string(pivoting ? "Successes" : "Collisions") + "</th><th class=\"l\">Error</th></tr>\n";
   for (const RunData& r : d.runs) {
     const auto& rec = r.info.record;
     char reward[32] = "";
     if (r.validation) std::snprintf(reward, sizeof(reward), "%.1f", r.validation->mean_return);
     const std::string status_class = r.info.status == "failed" ? "status-failed" : "status";
+    const std::string trained_on = !r.cell.training_set.empty() ? r.cell.training_set
+                                   : r.cell.on_validation       ? "validation set"
+                                                                : "training set";
     s += "<tr>" + Td(std::to_string(r.info.id)) + Td(rec.method, true) + Td(std::to_string(rec.num_actions)) +
-         Td(std::to_string(rec.num_contexts)) + Td(r.cell.on_validation ? "validation set" : "training set", true) +
+         Td(std::to_string(rec.num_contexts)) + Td(trained_on, true) +
          Td(std::to_string(rec.seed_index)) + Td(std::to_string(rec.seed)) + "<td class=\"l\"><span class=\"" +
          status_class + "\">" + HtmlEscape(r.info.status) + "</span></td>" + Td(std::to_string(r.info.attempts)) +
          Td(std::to_string(r.info.episodes)) + Td(r.wall_seconds ? DurationText(*r.wall_seconds) : "") + Td(reward) +
-         Td(r.validation ? std::to_string(r.validation->collisions) + " of " +
+         Td(r.validation ? std::to_string(pivoting ? r.validation->successes : r.validation->collisions) + " of " +
                                std::to_string(r.validation->num_validation)
                          : "") +
-         Td(r.info.error, true) + "</tr>\n";
+         Td(r.info.error.empty() ? r.evaluation_problem : r.info.error, true) + "</tr>\n";
   }
   return s + "</table>\n";
 }
@@ -249,7 +300,8 @@ std::string RenderIndexHtml(const IndexPage& p) {
                   HtmlEscape(title) + "</title>\n<style>" + kStyle + "</style>\n</head>\n<body>\n";
   s += "<h1>" + HtmlEscape(title) + "</h1>\n";
   s += "<table class=\"meta\" id=\"meta\">\n";
-  s += MetaRow("Task", HtmlEscape(p.table->task.empty() ? "(no runs)" : p.table->task));
+  const std::string task = d.Task();
+  s += MetaRow("Task", HtmlEscape(task.empty() ? "(no runs)" : task));
   s += MetaRow("Database", HtmlEscape(p.db_path));
   s += MetaRow("Commit", CommitsHtml(d));
   s += MetaRow("Runs", StatusCounts(d));
@@ -263,12 +315,24 @@ std::string RenderIndexHtml(const IndexPage& p) {
     s += "</ul>\n";
   }
 
-  s += "<h2>Table 1: validation reward and collisions</h2>\n";
-  s += "<p>Mean \u00b1 sample std over finished seeds of the mean return over the validation contexts, and of the "
-       "number of validation contexts with a collision. A cell with fewer finished seeds than expected says "
-       "(n = finished of expected). Also as <a href=\"table1.md\">Markdown</a>, <a href=\"table1.tex\">LaTeX</a>, "
-       "<a href=\"table1.csv\">CSV</a>.</p>\n";
-  s += Table1Html(*p.table);
+  if (p.table1) {
+    s += "<h2>Table 1: validation reward and collisions</h2>\n";
+    s += "<p>Mean \u00b1 sample std over finished seeds of the mean return over the validation contexts, and of "
+         "the number of validation contexts with a collision. A cell with fewer finished seeds than expected says "
+         "(n = finished of expected). Also as <a href=\"table1.md\">Markdown</a>, <a href=\"table1.tex\">LaTeX</a>, "
+         "<a href=\"table1.csv\">CSV</a>.</p>\n";
+    s += Table1Html(*p.table1);
+  }
+  if (p.table2) {
+    s += "<h2>Table 2: pivoting success per box</h2>\n";
+    s += "<p>Per box, the runs that succeeded on it over the runs finished with all 16 boxes evaluated (a failed, "
+         "unfinished or cut-short run is a missing seed, not a failure); shaded: the training set's boxes; last "
+         "column: boxes succeeded per run, mean \u00b1 sample std over the finished runs, with "
+         "(n = finished of expected) when seeds are missing. Below, the paper's Table 2 rows of the same training "
+         "sets (\u2713 success, \u2717 failure). Also as <a href=\"table2.md\">Markdown</a>, "
+         "<a href=\"table2.tex\">LaTeX</a>, <a href=\"table2.csv\">CSV</a>.</p>\n";
+    s += Table2Html(*p.table2);
+  }
 
   s += "<h2>Learning curves</h2>\n";
   if (p.figures.empty()) s += "<p>This sweep has no cells to draw learning curves for.</p>\n";

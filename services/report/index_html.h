@@ -1,12 +1,14 @@
 // The report's index.html: one self-contained page (inline CSS, images by relative path) with the
 // sweep's identity (name, task, database, commit, seeds, wall time, run status counts), every
-// problem found (missing or failed seeds, an unparseable config, figures not rendered), Table 1,
-// every figure, the convergence table, all runs, and the config text verbatim.
+// problem found (missing or failed seeds, an unparseable config, figures not rendered), Table 1
+// or (pivoting sweeps) Table 2, every figure, the convergence table, all runs, and the config text
+// verbatim.
 //
 // For automated checks (the headless-browser test) a small inline script, once the page has
 // loaded, marks each <img> with data-loaded="true|false" and the <html> element with
-// data-images-loaded="<loaded>/<total>", and records the bounding box of the Table 1 element and
-// of every figure image as data-rect="x,y,width,height" (CSS pixels, page coordinates).
+// data-images-loaded="<loaded>/<total>", and records the bounding box of the Table 1 and Table 2
+// elements (id "table1", "table2") and of every figure image as data-rect="x,y,width,height" (CSS
+// pixels, page coordinates).
 //
 // Thread safety: pure functions.
 #pragma once
@@ -18,6 +20,7 @@
 #include "services/report/gnuplot_figure.h"
 #include "services/report/sweep_data.h"
 #include "services/report/table1.h"
+#include "services/report/table2.h"
 
 namespace btrl::report {
 
@@ -29,7 +32,8 @@ struct IndexFigure {
 
 struct IndexPage {
   const SweepData* data = nullptr;
-  const Table1* table = nullptr;
+  const Table1* table1 = nullptr;  // shown when set
+  const Table2* table2 = nullptr;  // shown when set (pivoting sweeps)
   const std::vector<ConvergenceRow>* convergence = nullptr;
   std::vector<IndexFigure> figures;
   std::string db_path;

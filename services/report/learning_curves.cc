@@ -24,7 +24,7 @@ CurveSeries BuildCurveSeries(const SweepData& data, const CellKey& cell) {
   s.seeds_expected = data.ExpectedSeeds(cell);
   std::map<int, std::vector<double>> by_episode;
   for (const RunData* r : data.RunsOf(cell)) {
-    if (r->info.status != "finished" || r->curve.empty()) continue;
+    if (r->info.status != "finished" || r->curve.empty() || !r->evaluation_problem.empty()) continue;
     ++s.seeds_used;
     s.seed_indices.push_back(r->info.record.seed_index);
     s.seed_convergence.push_back(ConvergenceEpisode(Samples(r->curve)));
@@ -64,6 +64,29 @@ std::vector<FigureSpec> PlanFigures(const SweepData& data) {
   };
 
   std::vector<FigureSpec> figures;
+  std::map<std::pair<int, std::string>, std::vector<CellKey>> by_training_set;  // (rank, name) -> cells
+  for (const CellKey& c : cells) {
+    if (!c.training_set.empty()) by_training_set[{TrainingSetRank(c.training_set), c.training_set}].push_back(c);
+  }
+  if (!by_training_set.empty()) {
+    // Pivoting: n and K are fixed by the task; what varies is the training set (Table 2's rows).
+    FigureSpec f;
+    f.stem = "pivoting_curves";
+    f.title = "Learning curves per training set (" + cells.front().task + ")";
+    f.caption = "Mean return of the deterministic policy on the 4 training boxes, mean \u00b1 std over "
+                "seeds; dashed lines: convergence of the mean curve (improvement over the last 150 "
+                "episodes < 2%).";
+    for (auto& [key, set_cells] : by_training_set) {
+      std::stable_sort(set_cells.begin(), set_cells.end(), [](const CellKey& a, const CellKey& b) {
+        return MethodRank(a.method) < MethodRank(b.method);
+      });
+      FigurePanel p{"training set " + key.second, key.second, {}};
+      for (const CellKey& c : set_cells) p.series.push_back(BuildCurveSeries(data, c));
+      f.panels.push_back(std::move(p));
+    }
+    figures.push_back(std::move(f));
+    return figures;
+  }
   if (has_sac || !has_episode) {
     std::map<int, std::set<int>> ns_by_k;
     std::set<std::string> methods;

@@ -1,7 +1,8 @@
 // Learning curves over seeds (the paper's Fig. 4): for each cell, the mean ± sample std over its
 // finished seeds of the curve (the deterministic policy's mean return on the training contexts,
 // every eval_every episodes), with convergence episodes (convergence.h) of the mean curve and of
-// each seed's curve. Only finished runs count, as in Table 1; how many of the expected seeds
+// each seed's curve. Only finished runs count (and not one whose evaluation does not,
+// RunData::evaluation_problem), as in Tables 1 and 2; how many of the expected seeds
 // those are is part of every series, so a missing seed is visible in the legend.
 //
 // Thread safety: values and pure functions.
@@ -58,6 +59,9 @@ struct FigureSpec {
 //  - Fig. 4b (per n; stem "fig4b", or "fig4b-n<n>" for several n): one panel per K with bt-sac
 //    (step-based) and bt-sac-episode (episode-based). Drawn when the sweep has a bt-sac-episode
 //    cell.
+//  - For pivoting sweeps (cells with a training set) instead: one figure (stem "pivoting_curves")
+//    with one panel per training set (TrainingSetRank order; title "training set pi_es", slug
+//    "pi_es") and every method in it.
 std::vector<FigureSpec> PlanFigures(const SweepData& data);
 
 }  // namespace btrl::report

@@ -4,6 +4,7 @@
 #include <ctime>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <system_error>
 
 #include "services/report/convergence_table.h"
@@ -13,6 +14,7 @@
 #include "services/report/subprocess.h"
 #include "services/report/sweep_data.h"
 #include "services/report/table1.h"
+#include "services/report/table2.h"
 #include "services/report/text_file.h"
 #include "storage/result_reader.h"
 
@@ -30,7 +32,8 @@ std::string NowUtc() {
   return buf;
 }
 
-// Every cell with fewer finished seeds than expected, with what happened to each missing one.
+// Every cell with fewer finished seeds than expected, with what happened to each missing one (a
+// run whose evaluation does not count, RunData::evaluation_problem, is one).
 std::vector<std::string> SeedProblems(const SweepData& d) {
   std::vector<std::string> notes;
   for (const CellKey& cell : d.Cells()) {
@@ -44,9 +47,11 @@ std::vector<std::string> SeedProblems(const SweepData& d) {
       std::string what;
       if (it == by_seed.end()) {
         what = "not in the database";
-      } else if (it->second->validation) {
+      } else if (it->second->validation && it->second->evaluation_problem.empty()) {
         ++finished;
         continue;
+      } else if (it->second->validation) {
+        what = it->second->evaluation_problem;
       } else if (it->second->info.status == "failed") {
         what = "failed" + (it->second->info.error.empty() ? "" : ": " + it->second->info.error);
       } else if (it->second->info.status == "finished") {
@@ -83,7 +88,16 @@ StatusOr<ReportSummary> WriteReport(const ReportOptions& o) {
   if (o.out_dir.empty()) return InvalidArgumentError("the report needs an output directory");
   BTRL_ASSIGN_OR_RETURN(std::unique_ptr<storage::ResultReader> reader, storage::ResultReader::Open(o.db_path));
   BTRL_ASSIGN_OR_RETURN(SweepData data, LoadSweeps(*reader, o.sweeps));
-  const Table1 table = BuildTable1(data);
+  // Table 1 is of the obstacle2d tasks (rewards and collisions); pivoting sweeps have Table 2, the
+  // success per box, instead.
+  const bool pivoting = IsPivotingTask(data.Task());
+  std::optional<Table1> table1;
+  std::optional<Table2> table2;
+  if (pivoting) {
+    table2 = BuildTable2(data);
+  } else {
+    table1 = BuildTable1(data);
+  }
   std::vector<FigureSpec> figures = PlanFigures(data);
   const std::vector<ConvergenceRow> convergence = BuildConvergenceTable(figures);
 
@@ -104,9 +118,22 @@ StatusOr<ReportSummary> WriteReport(const ReportOptions& o) {
     summary.files.push_back(name);
     return Status::Ok();
   };
-  BTRL_RETURN_IF_ERROR(write("table1.md", Table1Markdown(table)));
-  BTRL_RETURN_IF_ERROR(write("table1.tex", Table1Latex(table)));
-  BTRL_RETURN_IF_ERROR(write("table1.csv", Table1Csv(table)));
+  // A stale table of the other kind from an earlier report into this directory must not pass
+  // for this one's.
+  for (const char* stale : pivoting ? std::vector<const char*>{"table1.md", "table1.tex", "table1.csv"}
+                                    : std::vector<const char*>{"table2.md", "table2.tex", "table2.csv"}) {
+    fs::remove(o.out_dir + "/" + stale, ec);
+  }
+  if (table1) {
+    BTRL_RETURN_IF_ERROR(write("table1.md", Table1Markdown(*table1)));
+    BTRL_RETURN_IF_ERROR(write("table1.tex", Table1Latex(*table1)));
+    BTRL_RETURN_IF_ERROR(write("table1.csv", Table1Csv(*table1)));
+  }
+  if (table2) {
+    BTRL_RETURN_IF_ERROR(write("table2.md", Table2Markdown(*table2)));
+    BTRL_RETURN_IF_ERROR(write("table2.tex", Table2Latex(*table2)));
+    BTRL_RETURN_IF_ERROR(write("table2.csv", Table2Csv(*table2)));
+  }
   BTRL_RETURN_IF_ERROR(write("convergence.md", ConvergenceMarkdown(convergence)));
   BTRL_RETURN_IF_ERROR(write("convergence.csv", ConvergenceCsv(convergence)));
 
@@ -155,7 +182,15 @@ StatusOr<ReportSummary> WriteReport(const ReportOptions& o) {
     }
   }
 
-  IndexPage page{&data, &table, &convergence, std::move(index_figures), o.db_path, NowUtc(), summary.notes};
+  IndexPage page;
+  page.data = &data;
+  page.table1 = table1 ? &*table1 : nullptr;
+  page.table2 = table2 ? &*table2 : nullptr;
+  page.convergence = &convergence;
+  page.figures = std::move(index_figures);
+  page.db_path = o.db_path;
+  page.generated_at = NowUtc();
+  page.notes = summary.notes;
   BTRL_RETURN_IF_ERROR(write("index.html", RenderIndexHtml(page)));
   if (!render_status.ok()) {
     return render_status.WithContext("figures of " + o.out_dir + " (every other file is written)");

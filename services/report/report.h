@@ -1,10 +1,14 @@
 // WriteReport: `btrl report` — reads one sweep, or several of one task that make one table (the
-// columns of Table 1 run as separate sweeps), from a results database (read-only) and writes,
-// into one directory, the paper's Table 1 (table1.md, table1.tex, table1.csv), the learning-curve
-// figures (Fig. 4a / 4b: <stem>.svg and <stem>.png drawn by gnuplot from <stem>.gp and data/*.dat,
-// with plot.sh re-running them all), the convergence table (convergence.md, convergence.csv) and
-// index.html showing all of it with each sweep's config, commit, seeds and wall time
-// (sweep_data.h, table1.h, learning_curves.h, gnuplot_figure.h, index_html.h say what each holds).
+// columns of Table 1, or the training-set rows of Table 2, run as separate sweeps), from a results
+// database (read-only) and writes, into one directory, the paper's Table 1 (table1.md, table1.tex,
+// table1.csv) — or, for the pivoting tasks (pivoting-sim, pivoting-hw), Table 2 (table2.md,
+// table2.tex, table2.csv) instead —, the learning-curve figures (Fig. 4a / 4b, or the pivoting
+// curves per training set: <stem>.svg and <stem>.png drawn by gnuplot from <stem>.gp and
+// data/*.dat, with plot.sh re-running them all), the convergence table (convergence.md,
+// convergence.csv) and index.html showing all of it with each sweep's config, commit, seeds and
+// wall time (sweep_data.h, table1.h, table2.h, learning_curves.h, gnuplot_figure.h, index_html.h
+// say what each holds). A table of the other kind left in the directory by an earlier report is
+// removed.
 //
 // Missing or failed seeds are reported, never averaged away: cells and legends say
 // "n = 9 of 10", and index.html lists every failed run with its error.

@@ -3,6 +3,7 @@
 // hold Table 1 and one loaded <img> per figure (the page's load script marks them, see
 // index_html.h); the screenshot must not be blank, and the regions where the DOM says Table 1
 // and each figure are must be drawn on (text and curves, not a white or uniform box).
+// The pivoting report's Table 2 likewise, with its shaded training boxes on screen.
 // Skips, saying so, when chromium or gnuplot is not installed.
 #include <gtest/gtest.h>
 
@@ -125,6 +126,54 @@ TEST(ReportBrowserTest, IndexShowsTheTableAndEveryFigure) {
     EXPECT_GT(blue, 200) << "no BT-SAC curve visible";
     EXPECT_GT(red, 200) << "no SAC curve visible";
   }
+}
+
+TEST(ReportBrowserTest, PivotingIndexShowsTable2WithItsTrainingBoxesShaded) {
+  if (!OnPath("chromium")) GTEST_SKIP() << "chromium is not installed (deploy/install-deps.sh installs it)";
+  if (!OnPath("gnuplot")) GTEST_SKIP() << "gnuplot is not installed (deploy/install-deps.sh installs gnuplot-nox)";
+  storage::testing::TempDir dir;
+  const testing::PivotingFixture fixture = testing::BuildPivotingFixture(dir.File("pivoting.db"));
+  ReportOptions o;
+  o.db_path = dir.File("pivoting.db");
+  o.sweeps = {fixture.pi_i_sweep, fixture.pi_es_sweep, fixture.pi_el_sweep};
+  o.out_dir = dir.File("report");
+  auto summary = WriteReport(o);
+  ASSERT_TRUE(summary.ok()) << summary.status();
+  const std::string url = "file://" + fs::absolute(o.out_dir + "/index.html").string();
+
+  const std::string dom_path = dir.File("dom.html"), log = dir.File("chromium.log");
+  ASSERT_EQ(std::system((Chromium(dir.File("profile-dom"), "--dump-dom", url) + " >" + dom_path + " 2>" + log).c_str()), 0)
+      << ReadFileBytes(log);
+  const std::string dom = ReadFileBytes(dom_path);
+  EXPECT_EQ(dom.find("<table id=\"table1\""), std::string::npos);
+  EXPECT_NE(dom.find("data-images-loaded=\"1/1\""), std::string::npos) << "the pivoting curves must load";
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(dom, m, std::regex("<table id=\"table2\"[^>]*>"))) << dom.substr(0, 2000);
+  Rect table;
+  ASSERT_TRUE(ParseRect(m.str(), &table)) << m.str();
+  ASSERT_GT(table.w, 400);
+  ASSERT_GT(table.h, 100);  // 3 rows, 3 paper rows and the header
+  ASSERT_LE(table.y + table.h, kHeight);
+
+  const std::string shot = dir.File("shot.png");
+  ASSERT_EQ(std::system((Chromium(dir.File("profile-shot"), "--screenshot=" + shot, url) + " >>" + log + " 2>&1").c_str()),
+            0)
+      << ReadFileBytes(log);
+  testing::RgbaImage image;
+  std::string error;
+  ASSERT_TRUE(testing::ReadPng(shot, &image, &error)) << error;
+  ASSERT_EQ(image.width, kWidth);
+  const testing::InkStats s = testing::Ink(image, table.x, table.y, table.w, table.h);
+  EXPECT_GT(s.ink_fraction, 0.03);
+  // The training boxes' green (#c6efc6) is on screen where the table is: 4 cells in each of 6 rows.
+  int green = 0;
+  for (int y = table.y; y < table.y + table.h; ++y) {
+    for (int x = table.x; x < table.x + table.w; ++x) {
+      const uint8_t* p = image.At(x, y);
+      green += std::abs(p[0] - 0xc6) < 8 && std::abs(p[1] - 0xef) < 8 && std::abs(p[2] - 0xc6) < 8;
+    }
+  }
+  EXPECT_GT(green, 24 * 100) << "no shaded training boxes visible";
 }
 
 }  // namespace

@@ -11,8 +11,10 @@
 
 #include "services/report/sweep_data.h"
 #include "services/report/table1.h"
+#include "services/report/table2.h"
 #include "services/report/testing/png_image.h"
 #include "services/report/testing/report_fixture.h"
+#include "services/report/text_file.h"
 #include "storage/result_reader.h"
 #include "storage/testing/temp_dir.h"
 
@@ -189,6 +191,65 @@ TEST_F(ReportTest, SweepsRunApartMakeOneTable) {
         "id=\"config-" + sac + "\"", "name: &quot;sac30-fixture&quot;", "the configs expand to 14 runs"}) {
     EXPECT_NE(html.find(want), std::string::npos) << want;
   }
+}
+
+TEST(ReportPivotingTest, PivotingSweepsGetTable2AndTheirCurvesInsteadOfTable1) {
+  // Table 2 run as three sweeps, one per training set, reported together.
+  storage::testing::TempDir dir;
+  const std::string db = dir.File("pivoting.db");
+  const testing::PivotingFixture f = testing::BuildPivotingFixture(db);
+  ReportOptions o;
+  o.db_path = db;
+  o.sweeps = {f.pi_i_sweep, f.pi_es_sweep, f.pi_el_sweep};
+  o.out_dir = dir.File("report");
+  o.gnuplot = HaveGnuplot() ? "gnuplot" : "";
+  // A Table 1 left by an earlier report into this directory must not pass for this one's.
+  fs::create_directories(o.out_dir);
+  ASSERT_TRUE(WriteTextFile(o.out_dir + "/table1.md", "stale\n").ok());
+  auto summary = WriteReport(o);
+  ASSERT_TRUE(summary.ok()) << summary.status();
+
+  auto reader = storage::ResultReader::Open(db);
+  ASSERT_TRUE(reader.ok());
+  auto data = LoadSweeps(**reader, o.sweeps);
+  ASSERT_TRUE(data.ok()) << data.status();
+  const Table2 t = BuildTable2(*data);
+  ASSERT_EQ(t.rows.size(), 3u);
+  const std::string md = ReadFileBytes(o.out_dir + "/table2.md");
+  EXPECT_EQ(md, Table2Markdown(t));
+  EXPECT_EQ(ReadFileBytes(o.out_dir + "/table2.tex"), Table2Latex(t));
+  EXPECT_EQ(ReadFileBytes(o.out_dir + "/table2.csv"), Table2Csv(t));
+  EXPECT_NE(md.find("| pi_el | 0/1 | 0/1 | 0/1 | 0/1 | 1/1 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 12.0 ± – / 16 (n = 1 of 2) |"), std::string::npos) << md;
+  for (const char* stale : {"table1.md", "table1.tex", "table1.csv"}) {
+    EXPECT_FALSE(fs::exists(o.out_dir + "/" + stale)) << stale;
+  }
+  for (const char* file : {"pivoting_curves.gp", "plot.sh", "data/pivoting_curves_pi_i_bt-sac.dat",
+                           "data/pivoting_curves_pi_es_bt-sac.dat", "data/pivoting_curves_pi_el_bt-sac.dat",
+                           "convergence.md", "index.html"}) {
+    EXPECT_TRUE(fs::is_regular_file(o.out_dir + "/" + file)) << file;
+  }
+  if (HaveGnuplot()) {
+    EXPECT_EQ(CheckSvg(o.out_dir + "/pivoting_curves.svg"), "");
+  }
+
+  // The cut-short evaluation is a missing seed with its reason, like the failed one.
+  const std::vector<std::string> want_notes = {
+      "BT-SAC, n = 4, K = 3, training set pi_el: 1 of 2 seeds finished (seed 1 finished with 12 of 16 boxes "
+      "evaluated)",
+      "BT-SAC, n = 4, K = 3, training set pi_es: 1 of 2 seeds finished (seed 1 failed: worker lost)"};
+  std::vector<std::string> notes = summary->notes;
+  if (!HaveGnuplot()) notes.pop_back();  // "figures not rendered (no gnuplot given) ..."
+  EXPECT_EQ(notes, want_notes);
+
+  const std::string html = ReadFileBytes(o.out_dir + "/index.html");
+  for (const char* want : {"<table id=\"table2\">", "Table 2: pivoting success per box", "Task</th><td>pivoting-sim",
+                           "<td class=\"l\">Paper: pi_el</td>", "<td class=\"train\">2/2</td>",
+                           "10.0 ± – / 16 (n = 1 of 2)", "BT-SAC (pi_es)", "<th>Successes</th>",
+                           "seed 1 finished with 12 of 16 boxes evaluated", "<a href=\"table2.csv\">CSV</a>"}) {
+    EXPECT_NE(html.find(want), std::string::npos) << want;
+  }
+  EXPECT_EQ(html.find("id=\"table1\""), std::string::npos);
 }
 
 }  // namespace

@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <map>
 #include <set>
 
 #include "core/common/commit_stamp.h"
+#include "core/tasks/pivoting_rules.h"
 #include "services/config/run_spec.h"
 #include "services/config/sweep_config.h"
 
@@ -15,6 +17,7 @@ namespace btrl::report {
 namespace {
 
 constexpr std::string_view kValidationSuffix = "-on-validation";
+constexpr const char* kDefaultTrainingSet = "pi_i";  // the pivoting tasks' (workers/sim/task.cc)
 
 bool EndsWith(std::string_view s, std::string_view suffix) {
   return s.size() >= suffix.size() && s.substr(s.size() - suffix.size()) == suffix;
@@ -45,6 +48,53 @@ std::string CommitFromConfigText(const std::string& text) {
   return "";
 }
 
+// The named pivoting training set whose lengths the stored training contexts are (in any order,
+// to 1e-6 m); empty when there is none.
+std::string TrainingSetOfContexts(const std::vector<std::vector<double>>& contexts) {
+  std::vector<double> stored;
+  for (const std::vector<double>& c : contexts) {
+    if (c.size() != 1) return "";
+    stored.push_back(c[0]);
+  }
+  std::sort(stored.begin(), stored.end());
+  for (const tasks::pivoting::TrainingSet& set : tasks::pivoting::TrainingSets()) {
+    std::vector<double> lengths(set.lengths.begin(), set.lengths.end());
+    std::sort(lengths.begin(), lengths.end());
+    if (lengths.size() != stored.size()) continue;
+    bool same = true;
+    for (size_t i = 0; i < lengths.size(); ++i) same &= std::abs(lengths[i] - stored[i]) <= 1e-6;
+    if (same) return set.name;
+  }
+  return "";
+}
+
+// RunData::evaluation_problem of a pivoting run's validation rows (ordered by context_idx).
+std::string PivotingEvaluationProblem(const std::vector<storage::EvaluationRow>& rows) {
+  constexpr size_t kBoxes = tasks::pivoting::kBoxLengths.size();
+  const std::string n = std::to_string(rows.size());
+  if (rows.size() < kBoxes) return "finished with " + n + " of " + std::to_string(kBoxes) + " boxes evaluated";
+  if (rows.size() > kBoxes) return "finished with " + n + " validation rows, not one per box";
+  for (size_t b = 0; b < kBoxes; ++b) {
+    const storage::EvaluationRow& row = rows[b];
+    if (row.context_idx != static_cast<int>(b)) {
+      return "finished with validation rows that are not one per box (context_idx 0 .. 15 once each)";
+    }
+    if (row.context.size() != 1 || std::abs(row.context[0] - tasks::pivoting::kBoxLengths[b]) > 1e-6) {
+      char buf[128];
+      std::snprintf(buf, sizeof(buf), "finished with validation row %zu not of box %zu (L = %.3f m)", b, b,
+                    tasks::pivoting::kBoxLengths[b]);
+      return buf;
+    }
+  }
+  return "";
+}
+
+// The training set a pivoting sweep's config names (unset: the task's default).
+std::string ConfigTrainingSet(const SweepPart& part) {
+  if (!part.config || !part.config->has_training_set()) return kDefaultTrainingSet;
+  return part.config->training_set();
+}
+
 }  // namespace
 
 std::optional<double> ParseUtcTime(const std::string& iso) {
@@ -72,10 +122,17 @@ std::string MethodLabel(const std::string& method) {
   return method;
 }
 
+std::string MethodAndSetLabel(const CellKey& c) {
+  return MethodLabel(c.method) + (c.training_set.empty() ? "" : " (" + c.training_set + ")");
+}
+
 std::string CellTitle(const CellKey& c) {
   return MethodLabel(c.method) + ", n = " + std::to_string(c.num_contexts) + ", K = " + std::to_string(c.num_actions) +
-         (c.on_validation ? " (trained on the validation set)" : "");
+         (c.on_validation ? " (trained on the validation set)" : "") +
+         (c.training_set.empty() ? "" : ", training set " + c.training_set);
 }
+
+bool IsPivotingTask(const std::string& task) { return task == "pivoting-sim" || task == "pivoting-hw"; }
 
 int MethodRank(const std::string& method) {
   static const char* const kOrder[] = {"bt-sac", "sac", "bt-bo", "bt-sac-episode"};
@@ -83,6 +140,14 @@ int MethodRank(const std::string& method) {
     if (method == kOrder[i]) return i;
   }
   return 4;
+}
+
+int TrainingSetRank(const std::string& training_set) {
+  const auto sets = tasks::pivoting::TrainingSets();
+  for (size_t i = 0; i < sets.size(); ++i) {
+    if (training_set == sets[i].name) return static_cast<int>(i);
+  }
+  return static_cast<int>(sets.size());
 }
 
 std::string SweepText(const SweepPart& part) {
@@ -122,6 +187,11 @@ std::vector<CellKey> SweepData::Cells() const {
   return {cells.begin(), cells.end()};
 }
 
+std::string SweepData::Task() const {
+  const std::vector<CellKey> cells = Cells();
+  return cells.empty() ? "" : cells.front().task;
+}
+
 namespace {
 
 // Appends sweep `sweep`'s part, expected cells and runs to `data`.
@@ -147,7 +217,8 @@ Status AppendSweep(storage::ResultReader& reader, int64_t sweep, SweepData& data
       // runs are recognised by their context sets below, so its expected cells say so too.
       const bool on_validation = loaded->config.training_set() == config::kValidationTrainingSet;
       for (const config::RunSpec& s : specs) {
-        CellKey k{s.task, s.method, s.num_contexts, s.num_actions, on_validation};
+        CellKey k{s.task, s.method, s.num_contexts, s.num_actions, on_validation,
+                  IsPivotingTask(s.task) ? ConfigTrainingSet(part) : ""};
         auto [it, added] = data.expected_seeds.emplace(k, loaded->config.num_seeds());
         if (added) {
           data.expected_cells.push_back(std::move(k));
@@ -172,6 +243,7 @@ Status AppendSweep(storage::ResultReader& reader, int64_t sweep, SweepData& data
     const storage::RunRecord& rec = info.record;
     std::string method = rec.method;
     bool on_validation = false;
+    std::string training_set;
     if (EndsWith(method, kValidationSuffix) && method.size() > kValidationSuffix.size()) {
       method.resize(method.size() - kValidationSuffix.size());
       on_validation = true;
@@ -179,8 +251,10 @@ Status AppendSweep(storage::ResultReader& reader, int64_t sweep, SweepData& data
       BTRL_ASSIGN_OR_RETURN(auto training, reader.Contexts(info.id, storage::ContextSetKind::kTraining));
       BTRL_ASSIGN_OR_RETURN(auto validation, reader.Contexts(info.id, storage::ContextSetKind::kValidation));
       on_validation = !training.empty() && training == validation;
+      if (IsPivotingTask(rec.task)) training_set = TrainingSetOfContexts(training);
     }
-    r.cell = {rec.task, method, rec.num_contexts, rec.num_actions, on_validation};
+    if (IsPivotingTask(rec.task) && training_set.empty()) training_set = ConfigTrainingSet(data.sweeps.back());
+    r.cell = {rec.task, method, rec.num_contexts, rec.num_actions, on_validation, training_set};
     if (info.status == "finished") {
       if (auto it = evals_by_run.find(info.id); it != evals_by_run.end() && !it->second.empty()) {
         RunValidation v;
@@ -189,10 +263,15 @@ Status AppendSweep(storage::ResultReader& reader, int64_t sweep, SweepData& data
           sum += e->episode_return;
           v.collisions += e->outcome == "collision";
           v.successes += e->outcome == "success";
+          v.rows.push_back(*e);
         }
+        std::stable_sort(v.rows.begin(), v.rows.end(), [](const storage::EvaluationRow& a, const storage::EvaluationRow& b) {
+          return a.context_idx < b.context_idx;
+        });
         v.num_validation = static_cast<int>(it->second.size());
         v.mean_return = sum / v.num_validation;
-        r.validation = v;
+        if (IsPivotingTask(rec.task)) r.evaluation_problem = PivotingEvaluationProblem(v.rows);
+        r.validation = std::move(v);
       }
     }
     if (auto it = curve_by_run.find(info.id); it != curve_by_run.end()) r.curve = std::move(it->second);

@@ -1,9 +1,10 @@
 // SweepData: everything the report shows about one sweep or several, read once from a results
 // database — each sweep and its config, every run with its status, validation result and learning
 // curve, and the runs the configs say should exist — plus the rules that group runs into the
-// paper's cells. Several sweeps make one report when a table's columns were run apart (Table 1's
-// BT-SAC column, its validation-set rows and flat SAC's column are separate configs); they must
-// share one task, since a table and its figures are of one task.
+// paper's cells. Several sweeps make one report when a table's columns or rows were run apart
+// (Table 1's BT-SAC column, its validation-set rows and flat SAC's column are separate configs, as
+// are Table 2's three training sets); they must share one task, since a table and its figures are
+// of one task.
 //
 // "Trained on the validation set" (the paper's Table 1 bottom row) is not a column of the schema
 // (storage/schema.h, version 1). A run counts as trained on the validation set when its stored
@@ -11,6 +12,13 @@
 // same order), or when its method name ends in "-on-validation" (stripped for display and
 // grouping: "bt-sac-on-validation" is BT-SAC's validation row). Both rules read only stored
 // data, so no schema change is needed.
+//
+// Pivoting (pivoting-sim, pivoting-hw) runs train on a named set of 4 boxes (Table 2's rows), which
+// is not a column of the schema either. A run's training set is the named set
+// (tasks::pivoting::TrainingSets) whose 4 lengths its stored training contexts are, in any order;
+// failing that (no contexts stored, or other ones), its sweep config's training_set; when that is
+// unset or the config does not parse, pi_i, the task's default. Sweeps of the three sets therefore
+// report together as one table.
 //
 // Expected seeds: a cell of a config's grid (methods x num_contexts x num_actions) expects that
 // config's num_seeds seeds (the largest, if two sweeps' grids share the cell); any other cell (a
@@ -39,6 +47,7 @@ struct CellKey {
   int num_contexts = 0;
   int num_actions = 0;  // K
   bool on_validation = false;  // trained on the validation set
+  std::string training_set;    // pivoting tasks: pi_i | pi_es | pi_el (see above); others: empty
   auto operator<=>(const CellKey&) const = default;
 };
 
@@ -48,12 +57,18 @@ struct RunValidation {
   double mean_return = 0;  // mean unscaled return over them
   int collisions = 0;      // contexts whose evaluation episode ended in "collision"
   int successes = 0;
+  std::vector<storage::EvaluationRow> rows;  // as stored, ordered by context_idx
 };
 
 struct RunData {
   storage::RunInfo info;
   CellKey cell;
   std::optional<RunValidation> validation;  // only for a finished run with evaluation rows
+  // Why a finished run's evaluation rows do not count, "finished with 12 of 16 boxes evaluated":
+  // a pivoting run's must be exactly the 16 boxes (context_idx 0 .. 15 once each, each row's
+  // context the box's length to 1e-6 m). Empty otherwise. Such a run is a missing seed
+  // everywhere (Table 2, the learning curves, the notes), never a run that failed its boxes.
+  std::string evaluation_problem;
   std::vector<storage::CurveRow> curve;     // ordered by episode
   std::optional<double> wall_seconds;       // finished_at - started_at (the last attempt only)
 };
@@ -81,8 +96,11 @@ struct SweepData {
   int ExpectedSeeds(const CellKey& cell) const;
   // The runs of a cell, in seed order.
   std::vector<const RunData*> RunsOf(const CellKey& cell) const;
-  // Every cell with a run or expected by the config, sorted (task, method, n, K, validation).
+  // Every cell with a run or expected by the config, sorted (task, method, n, K, validation,
+  // training set).
   std::vector<CellKey> Cells() const;
+  // The task of the report (LoadSweeps makes it one): the first cell's; empty without cells.
+  std::string Task() const;
 };
 
 // Reads sweep `sweep` (kNotFound "sweep 7 does not exist" if absent).
@@ -102,12 +120,21 @@ std::optional<double> ParseUtcTime(const std::string& iso);
 // The method name as the paper prints it: bt-sac -> BT-SAC, sac -> SAC, bt-bo -> BT-BO,
 // bt-sac-episode -> BT-SAC (episode-based); anything else unchanged.
 std::string MethodLabel(const std::string& method);
+// MethodLabel with a pivoting cell's training set: "BT-SAC (pi_es)"; for other cells MethodLabel.
+std::string MethodAndSetLabel(const CellKey& cell);
 
-// "BT-SAC, n = 5, K = 3" (+ " (trained on the validation set)").
+// "BT-SAC, n = 5, K = 3" (+ " (trained on the validation set)"; + ", training set pi_es" for a
+// pivoting cell).
 std::string CellTitle(const CellKey& cell);
+
+// pivoting-sim and pivoting-hw: the tasks of Table 2, with named training sets.
+bool IsPivotingTask(const std::string& task);
 
 // Canonical method order for columns and legends: bt-sac, sac, bt-bo, bt-sac-episode, then others
 // by name.
 int MethodRank(const std::string& method);
+// Canonical training-set order for Table 2's rows and the pivoting figure's panels: pi_i, pi_es,
+// pi_el (tasks::pivoting::TrainingSets order), then others.
+int TrainingSetRank(const std::string& training_set);
 
 }  // namespace btrl::report

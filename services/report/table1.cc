@@ -23,12 +23,6 @@ std::string Fixed(double v, int decimals) {
 
 std::string Dash(bool latex) { return latex ? "--" : "\u2013"; }
 
-std::string CountNote(const SeedStat& s, bool latex) {
-  if (s.expected == 0 || s.finished >= s.expected) return "";
-  const std::string n = latex ? "$n = " + std::to_string(s.finished) + "$" : "n = " + std::to_string(s.finished);
-  return " (" + n + " of " + std::to_string(s.expected) + ")";
-}
-
 struct RowKey {
   bool on_validation;
   int num_actions;
@@ -86,11 +80,17 @@ SeedStat SummarizeSeeds(const std::vector<double>& values, int expected) {
   return s;
 }
 
+std::string SeedCountNote(const SeedStat& s, bool latex) {
+  if (s.expected == 0 || s.finished >= s.expected) return "";
+  const std::string n = latex ? "$n = " + std::to_string(s.finished) + "$" : "n = " + std::to_string(s.finished);
+  return " (" + n + " of " + std::to_string(s.expected) + ")";
+}
+
 std::string FormatStat(const SeedStat& s, int decimals, bool latex) {
-  if (!s.mean) return Dash(latex) + CountNote(s, latex);
+  if (!s.mean) return Dash(latex) + SeedCountNote(s, latex);
   const std::string pm = latex ? " $\\pm$ " : " \u00b1 ";
   const std::string std_text = s.std ? Fixed(*s.std, decimals) : Dash(latex);
-  return Fixed(*s.mean, decimals) + pm + std_text + CountNote(s, latex);
+  return Fixed(*s.mean, decimals) + pm + std_text + SeedCountNote(s, latex);
 }
 
 Table1 BuildTable1(const SweepData& data) {

@@ -66,5 +66,8 @@ std::string Table1Csv(const Table1& t);
 // The text of one cell's statistic as in the Markdown table ("1163 ± 65 (n = 9 of 10)");
 // `decimals` 0 for rewards, 1 for collisions.
 std::string FormatStat(const SeedStat& s, int decimals, bool latex = false);
+// The count FormatStat appends when fewer seeds finished than expected, " (n = 9 of 10)"
+// (LaTeX " ($n = 9$ of 10)"); empty otherwise.
+std::string SeedCountNote(const SeedStat& s, bool latex = false);
 
 }  // namespace btrl::report

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "core/common/logging.h"
+#include "core/tasks/pivoting_rules.h"
 #include "storage/result_store.h"
 
 namespace btrl::report::testing {
@@ -64,6 +65,46 @@ std::vector<EvaluationRow> Evaluation(double mean, int collisions) {
   return rows;
 }
 
+// Table 2's sweeps; pi_i's leaves training_set unset (the task's default).
+constexpr const char* kPivotingPiIConfig = R"pb(name: "table2-pi_i"
+task: "pivoting-sim"
+methods: ["bt-sac"]
+num_contexts: [4]
+context_order: "cycle"
+num_seeds: 2
+episodes: 400
+)pb";
+
+std::string PivotingConfig(const std::string& set) {
+  return "name: \"table2-" + set + "\"\ntask: \"pivoting-sim\"\nmethods: [\"bt-sac\"]\nnum_contexts: [4]\n"
+         "training_set: \"" + set + "\"\ncontext_order: \"cycle\"\nnum_seeds: 2\nepisodes: 400\n";
+}
+
+// The named set's boxes as stored training contexts.
+std::vector<std::vector<double>> PivotingTraining(const std::string& set) {
+  for (const auto& s : tasks::pivoting::TrainingSets()) {
+    if (set == s.name) return {{s.lengths[0]}, {s.lengths[1]}, {s.lengths[2]}, {s.lengths[3]}};
+  }
+  BTRL_CHECK(false) << "no training set " << set;
+  return {};
+}
+
+std::vector<std::vector<double>> AllBoxes() {
+  std::vector<std::vector<double>> out;
+  for (double l : tasks::pivoting::kBoxLengths) out.push_back({l});
+  return out;
+}
+
+// One evaluation row per box in `boxes` (indices into kBoxLengths): "success" where succeeded.
+std::vector<EvaluationRow> BoxEvaluation(const std::vector<int>& boxes, const std::vector<bool>& succeeded) {
+  std::vector<EvaluationRow> rows;
+  for (int b : boxes) {
+    const bool ok = succeeded[b];
+    rows.push_back({b, {tasks::pivoting::kBoxLengths[b]}, ok ? 55.0 : 4.0, ok ? "success" : "failure", ok ? 40 : 25});
+  }
+  return rows;
+}
+
 // Points every 20 episodes over [0, last]: 100 rising linearly to `plateau` at episode `p`.
 std::vector<CurveRow> Curve(int p, double plateau, int last = 400) {
   std::vector<CurveRow> c;
@@ -89,10 +130,16 @@ class Builder {
   // A run with its context sets; on_validation: training = validation contexts.
   int64_t Run(int64_t sweep, const std::string& task, const std::string& method, int n, int k, int seed,
               bool on_validation = false) {
+    return Run(sweep, task, method, n, k, seed, on_validation ? ValidationContexts() : TrainingContexts(n),
+               ValidationContexts());
+  }
+  // A run with the given context sets (an empty one is not stored).
+  int64_t Run(int64_t sweep, const std::string& task, const std::string& method, int n, int k, int seed,
+              const std::vector<std::vector<double>>& training, const std::vector<std::vector<double>>& validation) {
     auto r = store_->FindOrCreateRun({sweep, task, method, n, k, seed, 100 + seed, "{\"fixture\":1}"});
     BTRL_CHECK(r.ok()) << r.status();
-    Check(store_->SetContexts(*r, ContextSetKind::kTraining, on_validation ? ValidationContexts() : TrainingContexts(n)));
-    Check(store_->SetContexts(*r, ContextSetKind::kValidation, ValidationContexts()));
+    if (!training.empty()) Check(store_->SetContexts(*r, ContextSetKind::kTraining, training));
+    if (!validation.empty()) Check(store_->SetContexts(*r, ContextSetKind::kValidation, validation));
     Check(store_->MarkRunStarted(*r));
     return *r;
   }
@@ -105,6 +152,7 @@ class Builder {
     Check(store_->CommitCheckpoint(run, w));
   }
   void Finish(int64_t run, double mean, int collisions) { Check(store_->FinishRun(run, Evaluation(mean, collisions))); }
+  void Finish(int64_t run, const std::vector<EvaluationRow>& rows) { Check(store_->FinishRun(run, rows)); }
   void Fail(int64_t run, const std::string& error) { Check(store_->MarkRunFailed(run, error)); }
   void FinishSweep(int64_t sweep) { Check(store_->FinishSweep(sweep)); }
 
@@ -178,6 +226,46 @@ ReportFixture BuildReportFixture(const std::string& db_path) {
     b.Finish(r, 1700 + 100 * s, 0);
   }
   b.FinishSweep(f.sac_column_sweep);
+  return f;
+}
+
+PivotingFixture BuildPivotingFixture(const std::string& db_path) {
+  Builder b(db_path);
+  PivotingFixture f;
+  const std::string task = "pivoting-sim";
+  std::vector<int> all(16);
+  for (int i = 0; i < 16; ++i) all[i] = i;
+  auto succeeded = [](auto&& pred) {
+    std::vector<bool> v(16);
+    for (int i = 0; i < 16; ++i) v[i] = pred(i);
+    return v;
+  };
+  auto curve = [](int seed, int last = 400) { return Curve(100 + 20 * seed, 400 + 50 * seed, last); };
+
+  f.pi_i_sweep = b.Sweep("table2-pi_i", kPivotingPiIConfig);
+  for (int s = 0; s < 2; ++s) {
+    const int64_t r = b.Run(f.pi_i_sweep, task, "bt-sac", 4, 3, s, {}, {});
+    b.Checkpoint(r, curve(s));
+    b.Finish(r, BoxEvaluation(all, succeeded([s](int i) { return i != 1 && (s == 1 || i != 15); })));
+  }
+  b.FinishSweep(f.pi_i_sweep);
+
+  f.pi_es_sweep = b.Sweep("table2-pi_es", PivotingConfig("pi_es"));
+  int64_t r = b.Run(f.pi_es_sweep, task, "bt-sac", 4, 3, 0, PivotingTraining("pi_es"), AllBoxes());
+  b.Checkpoint(r, curve(0));
+  b.Finish(r, BoxEvaluation(all, succeeded([](int i) { return i < 10; })));
+  r = b.Run(f.pi_es_sweep, task, "bt-sac", 4, 3, 1, PivotingTraining("pi_es"), AllBoxes());
+  b.Checkpoint(r, curve(1, 200));
+  b.Fail(r, "worker lost");
+
+  f.pi_el_sweep = b.Sweep("table2-pi_el", PivotingConfig("pi_el"));
+  r = b.Run(f.pi_el_sweep, task, "bt-sac", 4, 3, 0, PivotingTraining("pi_el"), AllBoxes());
+  b.Checkpoint(r, curve(0));
+  b.Finish(r, BoxEvaluation(all, succeeded([](int i) { return i >= 4; })));
+  r = b.Run(f.pi_el_sweep, task, "bt-sac", 4, 3, 1, PivotingTraining("pi_el"), AllBoxes());
+  b.Checkpoint(r, curve(1));
+  b.Finish(r, BoxEvaluation({0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11}, succeeded([](int) { return true; })));
+  b.FinishSweep(f.pi_el_sweep);
   return f;
 }
 

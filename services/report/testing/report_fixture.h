@@ -23,6 +23,22 @@
 // Sweep "sac30-fixture" (obstacle2d, K = 3, sac n = 30, 2 seeds, finished, no commit line), a
 // column run apart: validation means 1700, 1800; no collisions; curves as sac's above.
 //
+// BuildPivotingFixture's database has three sweeps of Table 2 (pivoting-sim, bt-sac, n = 4, K = 3,
+// 2 seeds each, every run's validation contexts the 16 boxes):
+//   "table2-pi_i"  (no training_set in its config: the default, pi_i; its runs have no stored
+//                  context sets, so the config names their set)
+//                  seed 0 succeeds on every box but 12.5 and 20.5 cm (14 of 16); seed 1 on every
+//                  box but 12.5 cm (15)
+//   "table2-pi_es" (runs store pi_es's 4 boxes as training contexts)
+//                  seed 0 succeeds on the 10 shortest boxes, 12.2 .. 15.7 cm; seed 1 FAILED
+//                  ("worker lost")
+//   "table2-pi_el" (runs store pi_el's boxes)
+//                  seed 0 succeeds on 14.0 .. 20.5 cm (12); seed 1 is "finished" with only 12
+//                  validation rows (boxes 12.2 .. 16.5, all successes): an evaluation cut short
+// The boxes a run does not succeed on end in "failure". Curves every 20 episodes over [0, 400]
+// (the failed run's to 200): from 100 up to 400 + 50 * seed at episode 100 + 20 * seed. The
+// pi_es sweep is not finished; the others are.
+//
 // Thread safety: test code.
 #pragma once
 
@@ -37,7 +53,14 @@ struct ReportFixture {
   int64_t sac_column_sweep = 0;
 };
 
-// Creates the database at db_path (which must not exist). Dies on any storage error.
+struct PivotingFixture {
+  int64_t pi_i_sweep = 0;
+  int64_t pi_es_sweep = 0;
+  int64_t pi_el_sweep = 0;
+};
+
+// Each creates the database at db_path (which must not exist) and dies on any storage error.
 ReportFixture BuildReportFixture(const std::string& db_path);
+PivotingFixture BuildPivotingFixture(const std::string& db_path);
 
 }  // namespace btrl::report::testing
