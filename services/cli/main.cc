@@ -35,7 +35,7 @@ constexpr const char* kUsage =
     "  scheduler | learner | worker   the service's processes (what `btrl up` starts);\n"
     "            `worker --hardware --robot ID` attaches a robot through the robot bridge\n"
     "  robot-sim the Bullet pivoting robot in real time behind the robot bridge (docs/robot-bridge.md)\n"
-    "  hw        ready | abort --robot ID: the operator's signals to a hardware worker\n";
+    "  hw        ready | abort | dropped | judge yes|no --robot ID: the operator's signals to a hardware worker\n";
 
 bool IsMlCommand(const std::string& c) { return c == "train" || c == "bench" || c == "learner"; }
 

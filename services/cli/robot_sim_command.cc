@@ -18,6 +18,7 @@ int RobotSimCommand(const std::vector<std::string>& args) {
   f.Double("command-timeout", &o.command_timeout_s, "seconds without a command or stop while moving before the robot holds by itself");
   f.Double("duration", &o.duration_s, "seconds to run (0: until SIGINT/SIGTERM)");
   f.Double("report-every", &o.report_every_s, "seconds between progress lines (0: only the summary)");
+  f.Bool("hide-box-tilt", &o.hide_box_tilt, "report the box's tilt as unknown, as a robot that cannot see the box (the worker asks the operator)");
   AddDdsFlags(f, &o.dds);
   if (auto exit_code = f.ParseCommandLine(args)) return *exit_code;
   if (!f.positional().empty()) return Fail("robot-sim", "unexpected argument '" + f.positional()[0] + "'", 2);

@@ -13,7 +13,10 @@
 #      SIGKILLed): the episode is aborted (its transitions were held back: the learner has none of
 #      them and accepts the re-run); a new robot-sim starts 3 s later and the worker goes on;
 #   5. the operator aborts an evaluation episode with `btrl hw abort`;
-#   6. the run finishes: 4 training episodes once each (nothing of the aborted ones recorded),
+#   6. the second robot-sim cannot see the box (--hide-box-tilt): the worker asks the operator
+#      whether the box stands after each episode, and the script answers with `btrl hw judge`
+#      (yes on even boxes, no on odd ones), which the evaluations record;
+#   7. the run finishes: 4 training episodes once each (nothing of the aborted ones recorded),
 #      16 validation boxes, every episode by the hardware worker.
 # Domains 200..215, shared memory + loopback only. Usage: hw_e2e.sh path/to/btrl
 set -uo pipefail
@@ -85,8 +88,17 @@ PIDS+=($SIM)
 "$BTRL" worker --hardware --robot "$ROBOT" --id hw-e2e --domain "$D" --no-stdin >"$T/hw.log" 2>&1 &
 PIDS+=($!)
 # The operator: confirm every box the worker asks for.
-(while :; do
+# When the robot cannot see the box, judge it: yes on an even evaluation context, no on an odd
+# one (training episodes: yes), once per question.
+(asked=0
+while :; do
   [ -e "$BTRL_HW_DIR/$ROBOT.ready" ] || "$BTRL" hw ready --robot "$ROBOT" 2>/dev/null
+  n=$(grep -c 'Does it stand on its end' "$T/hw.log" 2>/dev/null)
+  if [ "${n:-0}" -gt "$asked" ]; then
+    ctx=$(grep 'Does it stand on its end' "$T/hw.log" | tail -1 | grep -oE 'evaluation on context [0-9]+' | grep -oE '[0-9]+$')
+    if [ -n "$ctx" ] && [ $((ctx % 2)) -eq 1 ]; then "$BTRL" hw judge no --robot "$ROBOT"; else "$BTRL" hw judge yes --robot "$ROBOT"; fi
+    asked=$n
+  fi
   sleep 0.3
 done) &
 PIDS+=($!)
@@ -144,7 +156,7 @@ else
   fail "no abort/wait after the bridge died: $(tail -5 "$T/hw.log")"
 fi
 sleep 3
-"$BTRL" robot-sim --domain "$D" --robot-id "$ROBOT" --report-every 2 >"$T/sim2.log" 2>&1 &
+"$BTRL" robot-sim --domain "$D" --robot-id "$ROBOT" --report-every 2 --hide-box-tilt >"$T/sim2.log" 2>&1 &
 SIM=$!
 PIDS+=($SIM)
 if wait_for "$T/hw.log" "robot '$ROBOT' is back" 20; then pass "a new bridge is picked up"
@@ -163,7 +175,7 @@ else
   fail "no evaluation episode started: $(tail -3 "$T/hw.log")"
 fi
 
-# 6. The run finishes.
+# 7. The run finishes.
 st=""
 for ((i = 0; i < 600; ++i)); do
   st=$("$BTRL" sql --db "$T/hw.db" --format csv "SELECT status FROM runs WHERE id = 1" 2>/dev/null | tail -1)
@@ -178,6 +190,14 @@ else fail "episodes (count, distinct, min, max, by hw-e2e): $eps"; fi
 evs=$("$BTRL" sql --db "$T/hw.db" --format csv "SELECT count(*), count(DISTINCT context_idx) FROM evaluations WHERE run_id = 1" | tail -1)
 if [ "$evs" = "16,16" ]; then pass "evaluated on all 16 boxes through the bridge"
 else fail "evaluations (count, distinct boxes): $evs"; fi
+# 6. The evaluations after the second robot-sim came were judged by the operator's script.
+judged=$(grep -c 'Does it stand on its end' "$T/hw.log")
+bad=$("$BTRL" sql --db "$T/hw.db" --format csv "SELECT count(*) FROM evaluations WHERE run_id = 1 AND context_idx % 2 = 1 AND outcome = 'success'" | tail -1)
+if [ "${judged:-0}" -ge 1 ] && [ "$bad" = 0 ]; then
+  pass "a robot that cannot see the box: the operator judged $judged episode(s) (btrl hw judge), no odd box recorded as a success"
+else
+  fail "operator judgement: $judged question(s), $bad odd box(es) recorded as success; $(grep -E 'judg' "$T/hw.log" | tail -2)"
+fi
 if grep -q 'run 1' "$T/hw.db.logs/worker-0.log" 2>/dev/null; then fail "the simulation worker touched run 1: $(grep 'run 1' "$T/hw.db.logs/worker-0.log" | head -2)"
 else pass "the simulation worker ran no pivoting-hw episode"; fi
 lat=$(grep -oE 'round trip \(command -> echoed state\) p50 [0-9.]+ ms, p99 [0-9.]+ ms' "$T/hw.log" | tail -1)

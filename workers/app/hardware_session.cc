@@ -91,6 +91,8 @@ StatusOr<std::unique_ptr<rollout::Task>> HardwareSession::MakeTask(const rollout
       if (!s.has_value() || !s->box_tilt_known) return std::nullopt;
       return s->box_tilt;
     };
+    hw.operator_drop = [this] { return ConsumeSignal(".dropped"); };
+    hw.operator_judge = [this] { return Judge(); };
     hw.sleep_until = [this](int64_t deadline) {
       const int64_t wait = deadline - clock_.NowMicros();
       if (wait > 0) std::this_thread::sleep_for(std::chrono::microseconds(wait));
@@ -109,17 +111,42 @@ bool HardwareSession::ConsumeSignal(const char* suffix) {
 }
 
 // A complete line on stdin (Enter). EOF closes it for good (a worker started without a terminal).
-bool HardwareSession::StdinLine() {
-  if (!stdin_open_) return false;
+bool HardwareSession::StdinLine() { return StdinText().has_value(); }
+
+std::optional<std::string> HardwareSession::StdinText() {
+  if (!stdin_open_) return std::nullopt;
   pollfd p{0, POLLIN, 0};
-  if (poll(&p, 1, 0) <= 0) return false;
+  if (poll(&p, 1, 0) <= 0) return std::nullopt;
   char buf[256];
   const ssize_t n = read(0, buf, sizeof(buf));
   if (n <= 0) {
     stdin_open_ = false;
-    return false;
+    return std::nullopt;
   }
-  return std::find(buf, buf + n, '\n') != buf + n;
+  const char* nl = std::find(buf, buf + n, '\n');
+  if (nl == buf + n) return std::nullopt;
+  return std::string(buf, static_cast<size_t>(nl - buf));
+}
+
+std::optional<bool> HardwareSession::Judge() {
+  bridge_->robot().StopBecause("the tree ended; waiting for the operator's judgement");
+  Say(what_ + ": the robot cannot see the box. Does it stand on its end against the wall? Type y or n and Enter, "
+              "or run `btrl hw judge yes|no --robot " + options_.robot_id + "`");
+  for (;;) {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      if (abort_reason_.has_value()) return std::nullopt;  // the episode is aborted (recorded as nothing)
+    }
+    if (Stopping()) return std::nullopt;
+    if (ConsumeSignal(".judge-yes")) return true;
+    if (ConsumeSignal(".judge-no")) return false;
+    if (std::optional<std::string> line = StdinText()) {
+      if (!line->empty() && (line->front() == 'y' || line->front() == 'Y')) return true;
+      if (!line->empty() && (line->front() == 'n' || line->front() == 'N')) return false;
+      Say("answer y (the box stands on its end) or n");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
 }
 
 void HardwareSession::BeginEpisode(std::atomic<bool>* cancel, std::string what) {
@@ -206,6 +233,10 @@ Status HardwareSession::Prepare(double length) {
     if (ConsumeSignal(".ready") || StdinLine()) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
+  // Judgements left over from an earlier episode do not count for this one.
+  (void)ConsumeSignal(".dropped");
+  (void)ConsumeSignal(".judge-yes");
+  (void)ConsumeSignal(".judge-no");
   // 3. The robot sets up (a simulated robot rebuilds its scene) and acknowledges; nothing of an
   // earlier motion stays in force.
   r.StopBecause("placing a box");
@@ -220,8 +251,19 @@ Status HardwareSession::Prepare(double length) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  // A state taken after the placement (the finger at its start), before the tree reads one.
+  // A state taken after the placement (the finger at its start), before the tree reads one. The
+  // robot moves the finger to the start before it echoes the placement (docs/robot-bridge.md);
+  // an episode from anywhere else would not be the task.
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  if (auto s = r.State(); s.ok()) {
+    const robot::Vec2 start{piv::kStartX, piv::kStartZ};
+    const double off = robot::Norm(s->position - start);
+    if (off > kStartTolerance) {
+      return aborted(Fmt("aborted: the robot acknowledged the box placement with the finger at (%.3f, %.3f) m, %.1f mm "
+                         "from the start (%.3f, %.3f); it must move there before it acknowledges",
+                         s->position.x, s->position.z, off * 1e3, start.x, start.z));
+    }
+  }
   {
     std::lock_guard<std::mutex> lock(mu_);
     running_ = true;

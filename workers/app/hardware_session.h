@@ -9,7 +9,11 @@
 //     bridge goes silent: the robot is told to stop, the episode's stop flag is raised (the tree
 //     halts), and EndEpisode() returns the reason, so the worker reports the episode aborted and
 //     records nothing of it;
-//   - after a silent bridge the next episode waits for the bridge to come back.
+//   - after a silent bridge the next episode waits for the bridge to come back;
+//   - a robot that cannot see the box (its status says the tilt is unknown) leaves the box to the
+//     operator: `btrl hw dropped --robot ID` during an episode fails it as a drop, and when the
+//     tree ends the worker asks whether the box stands on its end (y / n and Enter, or
+//     `btrl hw judge yes|no --robot ID`); the answer decides success.
 //
 // Thread safety: Prepare/BeginEpisode/EndEpisode from the episode thread; a monitor thread of its
 // own watches the bridge and the abort signals.
@@ -84,7 +88,13 @@ class HardwareSession {
   bool Stopping() const { return quit_.load() || StopRequested(); }
   bool ConsumeSignal(const char* suffix);
   bool StdinLine();
+  // One line from stdin without blocking (without its newline), nullopt if none is complete.
+  std::optional<std::string> StdinText();
+  // PivotingHardware::operator_judge: the robot holds; the operator says whether the box stands.
+  std::optional<bool> Judge();
   void Abort(const std::string& reason);
+  // How far from the start the finger may be when the robot acknowledges a placement [m].
+  static constexpr double kStartTolerance = 0.005;
 
   HardwareOptions options_;
   std::atomic<const std::atomic<bool>*> stop_;

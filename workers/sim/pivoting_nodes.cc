@@ -163,6 +163,10 @@ class BoxNotDropped final : public bt::ConditionNode {
  protected:
   bt::NodeStatus Check() override {
     if (!world_.box_dropped()) return bt::NodeStatus::kSuccess;
+    if (world_.operator_saw_drop()) {
+      world_.MarkFailure(tasks::Outcome::kFailure, "the box dropped (the operator said so)");
+      return bt::NodeStatus::kFailure;
+    }
     char buf[128];
     std::snprintf(buf, sizeof(buf), "the box dropped: its tilt fell from %.1f to %.1f deg",
                   world_.max_box_tilt() * 180 / M_PI, world_.box_tilt() * 180 / M_PI);

@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <vector>
 
+#include "core/common/clock.h"
 #include "core/tasks/pivoting_rules.h"
 #include "workers/rollout/episode_runner.h"
 #include "workers/rollout/method.h"
@@ -214,6 +216,89 @@ TEST(PivotingSafetyTest, AStaleStateStopsTheMotionAndFailsWithTheReason) {
   EXPECT_EQ(r.summary.outcome, tasks::Outcome::kSafetyStop);
   EXPECT_THAT(r.summary.reason, HasSubstr("stale"));
   EXPECT_LT(r.summary.steps, 100);  // stopped within the first ticks
+}
+
+// A robot that cannot see the box: the Bullet scene behind the hardware interface, its tilt
+// withheld, the operator's judgements scripted.
+struct BlindRobot {
+  PivotingScene scene;
+  ManualClock clock;
+  int drop_after_polls = -1;  // the operator says "dropped" on this poll (-1: never)
+  int polls = 0;
+  std::optional<bool> judgement;
+  int judged = 0;
+  bool with_operator = true;
+
+  PivotingHardware Hardware() {
+    PivotingHardware hw;
+    hw.robot = &scene;
+    hw.clock = &clock;
+    hw.prepare = [this](double length) {
+      scene.Reset(length, piv::BoxMass(length), {piv::kStartX, piv::kStartZ});
+      clock.SetMicros(scene.micros());
+      return Status::Ok();
+    };
+    hw.box_tilt = [] { return std::optional<double>(); };
+    hw.sleep_until = [this](int64_t deadline) {
+      while (scene.micros() < deadline) scene.Step();
+      clock.SetMicros(scene.micros());
+    };
+    if (with_operator) {
+      hw.operator_drop = [this] { return ++polls == drop_after_polls; };
+      hw.operator_judge = [this] {
+        ++judged;
+        return judgement;
+      };
+    }
+    return hw;
+  }
+  rollout::EpisodeSummary Run(const std::vector<double>& theta, double* episode_return = nullptr) {
+    auto task = MakeTask({.name = "pivoting-hw"});
+    EXPECT_TRUE(task.ok()) << task.status();
+    PivotingWorld world(PivotingOptions{}, Hardware());
+    EXPECT_TRUE(world.Reset({kMidBox}).ok());
+    rollout::FixedThetaSource source((*task)->tree().parameter_space(), theta);
+    auto inst = (*task)->tree().Instantiate({.host = &world, .params = &source, .clock = &world.clock()});
+    EXPECT_TRUE(inst.ok()) << inst.status();
+    auto summary = rollout::RunEpisode(**inst, world);
+    EXPECT_TRUE(summary.ok()) << summary.status();
+    if (episode_return != nullptr) *episode_return = world.episode_return();
+    return *summary;
+  }
+};
+
+TEST(PivotingOperatorTest, WithoutATiltTheOperatorsYesIsASuccessWithTheCompletionReward) {
+  BlindRobot r;
+  r.judgement = true;
+  double ret = 0;
+  const rollout::EpisodeSummary s = r.Run(kHandTheta, &ret);
+  EXPECT_EQ(s.outcome, tasks::Outcome::kSuccess) << s.reason;
+  EXPECT_EQ(r.judged, 1);
+  EXPECT_GT(ret, piv::kCompletionReward);
+}
+
+TEST(PivotingOperatorTest, TheOperatorsNoOrNoAnswerIsAFailureNamingIt) {
+  BlindRobot no;
+  no.judgement = false;
+  const rollout::EpisodeSummary s = no.Run(kHandTheta);
+  EXPECT_EQ(s.outcome, tasks::Outcome::kFailure);
+  EXPECT_THAT(s.reason, HasSubstr("the operator judged the box not standing"));
+  BlindRobot none;  // the worker stops while it waits
+  EXPECT_THAT(none.Run(kHandTheta).reason, HasSubstr("the operator did not judge the box"));
+  BlindRobot blind;  // no operator hooks: as before
+  blind.with_operator = false;
+  EXPECT_THAT(blind.Run(kHandTheta).reason, HasSubstr("success cannot be judged"));
+}
+
+TEST(PivotingOperatorTest, TheOperatorSayingDroppedFailsTheTreeAsADropAndIsNotAskedToJudge) {
+  BlindRobot r;
+  r.drop_after_polls = 100;  // one second into the episode
+  r.judgement = true;
+  const rollout::EpisodeSummary s = r.Run(kHandTheta);
+  EXPECT_EQ(s.outcome, tasks::Outcome::kFailure);
+  EXPECT_THAT(s.reason, HasSubstr("the box dropped (the operator said so)"));
+  EXPECT_EQ(r.judged, 0);
+  EXPECT_LT(s.steps, 2000);
 }
 
 }  // namespace

@@ -43,6 +43,7 @@ Status PivotingWorld::Reset(const tasks::Context& c) {
     BTRL_RETURN_IF_ERROR(hw_->prepare(length));
     next_tick_ = hw_->clock->NowMicros() + kTickMicros;
     last_tilt_ = hw_->box_tilt().value_or(0.0);
+    operator_drop_ = false;
   } else {
     scene_.Reset(length, piv::BoxMass(length), {piv::kStartX, piv::kStartZ});
     clock_.SetMicros(scene_.micros());
@@ -78,7 +79,7 @@ void PivotingWorld::MotionFinished(robot::Vec2 from, robot::Vec2 goal) {
   AddReward(piv::MotionReward(finger().x, robot::Norm(goal - from)));
 }
 
-bool PivotingWorld::box_dropped() const { return piv::BoxDropped(max_tilt_, box_tilt()); }
+bool PivotingWorld::box_dropped() const { return operator_drop_ || piv::BoxDropped(max_tilt_, box_tilt()); }
 
 void PivotingWorld::MarkFailure(tasks::Outcome why, std::string reason) {
   if (failure_ != tasks::Outcome::kRunning) return;  // the first cause wins
@@ -110,7 +111,11 @@ void PivotingWorld::AfterTick() {
     const int64_t now = hw_->clock->NowMicros();
     next_tick_ = std::max(next_tick_ + kTickMicros, now);
     steps_ += kStepsPerTick;
-    if (std::optional<double> t = hw_->box_tilt()) last_tilt_ = *t;
+    if (std::optional<double> t = hw_->box_tilt()) {
+      last_tilt_ = *t;
+    } else if (hw_->operator_drop && !operator_drop_) {
+      operator_drop_ = hw_->operator_drop();
+    }
     max_tilt_ = std::fmax(max_tilt_, last_tilt_);
     if (!safe_.tripped()) {
       auto s = safe_.State();
@@ -162,8 +167,25 @@ void PivotingWorld::Finish(bt::NodeStatus root) {
     return;
   }
   if (hw_ && !hw_->box_tilt().has_value()) {
+    // The robot cannot see the box: the operator judges it; the finger's end is measured.
+    const std::optional<bool> standing = hw_->operator_judge ? hw_->operator_judge() : std::nullopt;
     outcome_ = tasks::Outcome::kFailure;
-    reason_ = "the robot does not report the box's tilt: success cannot be judged";
+    if (!standing.has_value()) {
+      reason_ = hw_->operator_judge ? "the operator did not judge the box" :
+                                      "the robot does not report the box's tilt: success cannot be judged";
+      return;
+    }
+    const double x = finger().x;
+    if (*standing && std::fabs(x - piv::kGoalX) <= piv::kGoalTolerance) {
+      outcome_ = tasks::Outcome::kSuccess;
+      AddReward(piv::kCompletionReward);
+      return;
+    }
+    char buf[160];
+    std::snprintf(buf, sizeof(buf), "%s, the finger at x = %.4f m (x_4 = %.3f +- %.3f)",
+                  *standing ? "the operator judged the box standing" : "the operator judged the box not standing", x,
+                  piv::kGoalX, piv::kGoalTolerance);
+    reason_ = buf;
     return;
   }
   const double x = finger().x, tilt = box_tilt();

@@ -16,7 +16,9 @@
 // (the operator places it), a tick is 10 ms of wall time (AfterTick waits for it), the safety
 // limits are checked once per tick on the newest state (the robot streams at 1 kHz; its own
 // limits act in between), and the box's tilt comes from `box_tilt` (a simulated robot reports
-// it; without it the box never counts as dropped and success cannot be judged).
+// it). A robot that cannot see the box leaves the judgement to the operator (`operator_drop`,
+// `operator_judge`); without those either the box never counts as dropped and success cannot be
+// judged.
 #pragma once
 
 #include <functional>
@@ -50,6 +52,12 @@ struct PivotingHardware {
   std::function<std::optional<double>()> box_tilt;
   // Blocks until `deadline_micros` on `clock` (one tick of wall time).
   std::function<void(int64_t deadline_micros)> sleep_until;
+  // Optional, used only while box_tilt() is nullopt. Polled once per tick: true once the operator
+  // says the box dropped (the tree then fails as on a detected drop).
+  std::function<bool()> operator_drop;
+  // Optional, likewise: asked when the tree succeeded whether the box ended standing on its end
+  // against the wall; blocks until answered; nullopt when no answer can come (the worker stops).
+  std::function<std::optional<bool>()> operator_judge;
 };
 
 class PivotingWorld final : public rollout::EpisodeWorld {
@@ -72,8 +80,9 @@ class PivotingWorld final : public rollout::EpisodeWorld {
   void ContactDetected();
   // A motion ended (completed or halted): accrues MotionReward(end x, commanded length).
   void MotionFinished(robot::Vec2 from, robot::Vec2 goal);
-  // Ground truth from the simulator (a robot needs its own detector).
+  // Ground truth from the simulator; on a robot its reported tilt, or the operator's word.
   bool box_dropped() const;
+  bool operator_saw_drop() const { return operator_drop_; }
   double box_tilt() const;
   double max_box_tilt() const { return max_tilt_; }
   // Set by the node that failed, so Finish() names the cause.
@@ -109,6 +118,7 @@ class PivotingWorld final : public rollout::EpisodeWorld {
   std::optional<PivotingHardware> hw_;
   int64_t next_tick_ = 0;  // hardware: the next tick's deadline on hw_->clock
   double last_tilt_ = 0;   // hardware: the newest tilt reported
+  bool operator_drop_ = false;  // hardware without a tilt: the operator said the box dropped
   robot::SafeRobot safe_;
   tasks::Context context_{0.0};
   bool context_known_ = false;

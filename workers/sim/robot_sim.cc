@@ -189,8 +189,8 @@ void RobotSim::Impl::PublishStatus(double rate_hz, double rtf) {
   m.safety(stopped_ ? bmsg::SAFETY_STOPPED : bmsg::SAFETY_OK);
   m.safety_reason(stopped_ ? stop_reason_.substr(0, 255) : std::string());
   m.box_length(box_length_);
-  m.box_tilt_known(true);
-  m.box_tilt(scene_.box_tilt());
+  m.box_tilt_known(!options_.hide_box_tilt);
+  m.box_tilt(options_.hide_box_tilt ? 0.0 : scene_.box_tilt());
   m.state_rate_hz(rate_hz);
   m.real_time_factor(rtf);
   m.placement_sequence(placement_seq_);

@@ -32,6 +32,8 @@ struct RobotSimOptions {
                                     // worker repeats the command in force every 100 ms)
   double duration_s = 0;            // 0: until stopped
   double report_every_s = 5;        // a line on stdout this often (0: only the summary)
+  bool hide_box_tilt = false;       // report the box's tilt as unknown, as a robot without a camera
+                                    // would (the operator judges drops and success)
   PivotingPhysics physics;
 };
 
