@@ -44,15 +44,6 @@ std::string Italic(const std::string& s, bool on, bool latex) {
   return latex ? "\\textit{" + s + "}" : "*" + s + "*";
 }
 
-std::string LatexEscape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '_' || c == '&' || c == '%' || c == '#' || c == '$' || c == '{' || c == '}') out += '\\';
-    out += c;
-  }
-  return out;
-}
-
 // The header labels of the method columns.
 std::vector<std::string> MethodHeaders(const Table1& t, const std::string& prefix, bool latex = false) {
   std::vector<std::string> out;
@@ -61,6 +52,15 @@ std::vector<std::string> MethodHeaders(const Table1& t, const std::string& prefi
 }
 
 }  // namespace
+
+std::string LatexEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '_' || c == '&' || c == '%' || c == '#' || c == '$' || c == '{' || c == '}') out += '\\';
+    out += c;
+  }
+  return out;
+}
 
 SeedStat SummarizeSeeds(const std::vector<double>& values, int expected) {
   SeedStat s;

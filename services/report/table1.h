@@ -69,5 +69,7 @@ std::string FormatStat(const SeedStat& s, int decimals, bool latex = false);
 // The count FormatStat appends when fewer seeds finished than expected, " (n = 9 of 10)"
 // (LaTeX " ($n = 9$ of 10)"); empty otherwise.
 std::string SeedCountNote(const SeedStat& s, bool latex = false);
+// `s` with LaTeX's special characters _ & % # $ { } escaped (table labels).
+std::string LatexEscape(const std::string& s);
 
 }  // namespace btrl::report

@@ -20,15 +20,6 @@ constexpr const char* kCross = "\u2717";
 
 std::string Dash(bool latex) { return latex ? "--" : "\u2013"; }
 
-std::string LatexEscape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '_' || c == '&' || c == '%' || c == '#' || c == '$' || c == '{' || c == '}') out += '\\';
-    out += c;
-  }
-  return out;
-}
-
 // pi_es -> $\pi_{es}$, as the paper names the policies.
 std::string LatexSetName(const std::string& name) {
   if (name.size() > 3 && name.compare(0, 3, "pi_") == 0) return "$\\pi_{" + LatexEscape(name.substr(3)) + "}$";
