@@ -2,6 +2,7 @@
 
 #include <arpa/inet.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/topic/IContentFilterFactory.hpp>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastrtps/utils/IPLocator.h>
 
@@ -9,8 +10,10 @@
 #include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <mutex>
 
+#include "services/common/addressed_topics.h"
 #include "services/common/dds_profiles.h"
 #include "services/common/dds_security.h"
 
@@ -105,7 +108,88 @@ bool IsIpv4(const std::string& s) {
   return inet_pton(AF_INET, s.c_str(), &addr) == 1;
 }
 
+// The members RegisterFilterMember made filterable, by type name and member name.
+class FilterMemberTable {
+ public:
+  void Add(const std::string& type, const std::string& member, MemberReader read) {
+    std::lock_guard<std::mutex> lock(mu_);
+    readers_[{type, member}] = std::make_shared<const MemberReader>(std::move(read));
+  }
+  std::shared_ptr<const MemberReader> Find(const std::string& type, const std::string& member) const {
+    std::lock_guard<std::mutex> lock(mu_);
+    auto it = readers_.find({type, member});
+    return it == readers_.end() ? nullptr : it->second;
+  }
+
+ private:
+  mutable std::mutex mu_;
+  std::map<std::pair<std::string, std::string>, std::shared_ptr<const MemberReader>> readers_;
+};
+
+FilterMemberTable& FilterMembers() {
+  static auto* t = new FilterMemberTable;
+  return *t;
+}
+
+// A sample passes when its member equals the value. Fast DDS may evaluate it on several threads.
+class MemberEquals final : public eprosima::fastdds::dds::IContentFilter {
+ public:
+  MemberEquals(std::shared_ptr<const MemberReader> read, std::string value)
+      : read_(std::move(read)), value_(std::move(value)) {}
+  void set_value(std::string v) { value_ = std::move(v); }
+
+  bool evaluate(const SerializedPayload& payload, const FilterSampleInfo&, const GUID_t&) const override {
+    // A view of the payload: deserialising writes its encapsulation field, and the payload is the
+    // writer's (or the reader's) own.
+    SerializedPayload view;
+    view.data = payload.data;
+    view.length = payload.length;
+    view.max_size = payload.max_size;
+    view.encapsulation = payload.encapsulation;
+    std::string v;
+    const bool ok = (*read_)(view, &v);
+    view.data = nullptr;  // not view's to free
+    return ok && v == value_;
+  }
+
+ private:
+  std::shared_ptr<const MemberReader> read_;
+  std::string value_;
+};
+
+class MemberEqualsFactory final : public eprosima::fastdds::dds::IContentFilterFactory {
+ public:
+  ReturnCode_t create_content_filter(const char*, const char* type_name, const eprosima::fastdds::dds::TopicDataType*,
+                                     const char* expression, const ParameterSeq& parameters,
+                                     eprosima::fastdds::dds::IContentFilter*& instance) override {
+    if (parameters.length() != 1) return ReturnCode_t::RETCODE_BAD_PARAMETER;
+    if (expression == nullptr) {  // new parameters for an existing filter
+      if (instance == nullptr) return ReturnCode_t::RETCODE_BAD_PARAMETER;
+      static_cast<MemberEquals*>(instance)->set_value(parameters[0]);
+      return ReturnCode_t::RETCODE_OK;
+    }
+    auto read = FilterMembers().Find(type_name, expression);
+    if (read == nullptr) return ReturnCode_t::RETCODE_BAD_PARAMETER;  // a peer's filter we do not know
+    delete static_cast<MemberEquals*>(instance);
+    instance = new MemberEquals(std::move(read), parameters[0]);
+    return ReturnCode_t::RETCODE_OK;
+  }
+  ReturnCode_t delete_content_filter(const char*, eprosima::fastdds::dds::IContentFilter* instance) override {
+    delete static_cast<MemberEquals*>(instance);
+    return ReturnCode_t::RETCODE_OK;
+  }
+};
+
+MemberEqualsFactory& MemberFilterFactory() {
+  static auto* f = new MemberEqualsFactory;
+  return *f;
+}
+
 }  // namespace
+
+void RegisterFilterMember(const std::string& type_name, const std::string& member, MemberReader read) {
+  FilterMembers().Add(type_name, member, std::move(read));
+}
 
 StatusOr<std::vector<DiscoveryServer>> ParseDiscoveryServers(const std::string& list) {
   std::vector<DiscoveryServer> out;
@@ -261,6 +345,12 @@ StatusOr<std::unique_ptr<Participant>> Participant::Create(const DdsOptions& giv
                                                   : " and DDS-Security (run `btrl pki check " + security_dir + " " +
                                                         identity + "`)"));
   }
+  // Before any endpoint: writers filter for the readers of MakeReaderWhere through it.
+  RegisterAddressedTopics();
+  if (p->participant_->register_content_filter_factory(kMemberFilter, &MemberFilterFactory()) !=
+      ReturnCode_t::RETCODE_OK) {
+    return InternalError("Fast DDS refused btrl's content filter " + std::string(kMemberFilter));
+  }
   if (p->server_watch_ != nullptr &&
       !static_cast<ServerWatch*>(p->server_watch_.get())->WaitAnswered(options.discovery_timeout_s)) {
     char secs[32];
@@ -287,6 +377,9 @@ Participant::~Participant() {
   for (auto it = writers_.rbegin(); it != writers_.rend(); ++it) publisher_->delete_datawriter(*it);
   if (subscriber_ != nullptr) participant_->delete_subscriber(subscriber_);
   if (publisher_ != nullptr) participant_->delete_publisher(publisher_);
+  for (auto it = filtered_topics_.rbegin(); it != filtered_topics_.rend(); ++it) {
+    participant_->delete_contentfilteredtopic(*it);
+  }
   for (auto it = topics_.rbegin(); it != topics_.rend(); ++it) participant_->delete_topic(*it);
   DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }
@@ -310,7 +403,12 @@ StatusOr<eprosima::fastdds::dds::Topic*> Participant::FindOrCreateTopic(
 
 StatusOr<eprosima::fastdds::dds::DataWriter*> Participant::CreateWriter(eprosima::fastdds::dds::Topic* topic,
                                                                          const std::string& profile) {
-  auto* w = publisher_->create_datawriter_with_profile(topic, profile);
+  eprosima::fastdds::dds::DataWriterQos qos;
+  eprosima::fastdds::dds::DataWriter* w = nullptr;
+  if (publisher_->get_datawriter_qos_from_profile(profile, qos) == ReturnCode_t::RETCODE_OK) {
+    qos.writer_resource_limits().reader_filters_allocation.maximum = kMaxFilteredReaders;
+    w = publisher_->create_datawriter(topic, qos);
+  }
   if (w == nullptr) {
     const bool secure = !options_.security_dir.empty();
     return (secure ? FailedPreconditionError : InvalidArgumentError)(
@@ -321,7 +419,20 @@ StatusOr<eprosima::fastdds::dds::DataWriter*> Participant::CreateWriter(eprosima
   return w;
 }
 
-Status Participant::CreateReader(eprosima::fastdds::dds::Topic* topic, const std::string& profile,
+StatusOr<eprosima::fastdds::dds::ContentFilteredTopic*> Participant::CreateFilteredTopic(
+    eprosima::fastdds::dds::Topic* topic, const std::string& member, const std::string& value) {
+  if (!FilterMembers().Find(topic->get_type_name(), member)) {
+    return InvalidArgumentError("cannot filter " + topic->get_name() + " on " + member + ": not a member registered for " +
+                                topic->get_type_name());
+  }
+  const std::string name = topic->get_name() + "|" + member + "=" + value;
+  auto* f = participant_->create_contentfilteredtopic(name, topic, member, {value}, kMemberFilter);
+  if (f == nullptr) return InternalError("cannot create the DDS content filter " + name);
+  filtered_topics_.push_back(f);
+  return f;
+}
+
+Status Participant::CreateReader(eprosima::fastdds::dds::TopicDescription* topic, const std::string& profile,
                                  eprosima::fastdds::dds::DataReaderListener* listener) {
   auto* r = subscriber_->create_datareader_with_profile(topic, profile, listener);
   if (r == nullptr) {

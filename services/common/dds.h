@@ -28,6 +28,7 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
@@ -73,6 +74,37 @@ inline constexpr const char* kPeersEnv = "BTRL_DDS_PEERS";
 // 0..kPeerParticipantIds-1 on every peer host. A participant with a higher id on a host (more than
 // this many on it) is still found: it announces itself to the others, who then answer it.
 inline constexpr int kPeerParticipantIds = 32;
+
+// Content-filtered readers (Participant::MakeReaderWhere) a writer filters for on its side; Fast
+// DDS's default is 32, fewer than the workers of one sweep. A reader beyond it filters itself.
+inline constexpr int kMaxFilteredReaders = 4096;
+
+// The content filter class of MakeReaderWhere, registered on every Participant: the expression
+// names a string member, the one parameter is the value it must equal. btrl's own, because Fast
+// DDS's SQL filter needs TypeObjects and evaluates a sample through DynamicData: with it, five
+// workers' filtered replies cost the learner more than the replies they saved (measured).
+inline constexpr const char* kMemberFilter = "BTRL_MEMBER_EQUALS";
+
+// Reads a string member from a serialised sample; false when the payload does not deserialise.
+using MemberReader = std::function<bool(eprosima::fastrtps::rtps::SerializedPayload_t& payload, std::string* value)>;
+
+// Makes `member` of the DDS type `type_name` usable in MakeReaderWhere, process-wide: by readers,
+// and by writers of the type filtering for such readers. Done for btrl's types by Participant::Create
+// (services/common/addressed_topics.h).
+void RegisterFilterMember(const std::string& type_name, const std::string& member, MemberReader read);
+
+// RegisterFilterMember for PubSubType's type, `get` returning the member of a deserialised sample.
+template <typename PubSubType, typename Get>
+void RegisterFilterMember(const std::string& member, Get get) {
+  RegisterFilterMember(PubSubType().getName(), member,
+                       [get](eprosima::fastrtps::rtps::SerializedPayload_t& payload, std::string* value) {
+                         thread_local PubSubType type;
+                         thread_local typename PubSubType::type sample;  // its buffers are reused
+                         if (!type.deserialize(&payload, &sample)) return false;
+                         *value = get(sample);
+                         return true;
+                       });
+}
 
 // Parses "IP[,IP...]"; an error names the entry that is not an IPv4 address.
 StatusOr<std::vector<std::string>> ParsePeers(const std::string& list);
@@ -155,6 +187,24 @@ class Participant {
     return Status::Ok();
   }
 
+  // A reader of `topic` that gets only the samples whose string member `member` (registered with
+  // RegisterFilterMember) equals `value`: a content-filtered topic, so matched writers filter on
+  // their side and a sample addressed to another reader neither travels nor wakes this process
+  // (Fast DDS's writer-side filtering, for up to kMaxFilteredReaders readers per writer; the reader
+  // filters what it still gets).
+  template <typename PubSubType>
+  Status MakeReaderWhere(const std::string& topic, const std::string& profile, const std::string& member,
+                         const std::string& value,
+                         std::function<void(const typename PubSubType::type&,
+                                            const eprosima::fastdds::dds::SampleInfo&)> on_sample) {
+    BTRL_ASSIGN_OR_RETURN(auto* t, FindOrCreateTopic(topic, new PubSubType()));
+    BTRL_ASSIGN_OR_RETURN(auto* f, CreateFilteredTopic(t, member, value));
+    auto listener = std::make_unique<TypedListener<typename PubSubType::type>>(std::move(on_sample));
+    BTRL_RETURN_IF_ERROR(CreateReader(f, profile, listener.get()));
+    listeners_.push_back(std::move(listener));
+    return Status::Ok();
+  }
+
  private:
   template <typename T>
   class TypedListener final : public eprosima::fastdds::dds::DataReaderListener {
@@ -178,7 +228,10 @@ class Participant {
                                                               eprosima::fastdds::dds::TopicDataType* type);
   StatusOr<eprosima::fastdds::dds::DataWriter*> CreateWriter(eprosima::fastdds::dds::Topic* topic,
                                                               const std::string& profile);
-  Status CreateReader(eprosima::fastdds::dds::Topic* topic, const std::string& profile,
+  StatusOr<eprosima::fastdds::dds::ContentFilteredTopic*> CreateFilteredTopic(eprosima::fastdds::dds::Topic* topic,
+                                                                             const std::string& member,
+                                                                             const std::string& value);
+  Status CreateReader(eprosima::fastdds::dds::TopicDescription* topic, const std::string& profile,
                       eprosima::fastdds::dds::DataReaderListener* listener);
 
   using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
@@ -187,6 +240,7 @@ class Participant {
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::vector<eprosima::fastdds::dds::Topic*> topics_;
+  std::vector<eprosima::fastdds::dds::ContentFilteredTopic*> filtered_topics_;
   std::vector<eprosima::fastdds::dds::DataWriter*> writers_;
   std::vector<eprosima::fastdds::dds::DataReader*> readers_;
   std::vector<std::unique_ptr<eprosima::fastdds::dds::DataReaderListener>> listeners_;

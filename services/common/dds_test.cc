@@ -99,6 +99,55 @@ TEST(DdsProfilesTest, WeightsOfManyRunsAllArrive) {
   EXPECT_EQ(seen.WaitFor(kRuns, 15), static_cast<size_t>(kRuns));
 }
 
+// Action replies addressed to two workers: each worker's filtered reader gets its own and nothing
+// else, while a reader without a filter still gets every one.
+TEST(DdsFilterTest, AReaderWhereGetsOnlyTheSamplesAddressedToIt) {
+  auto learner = Participant::Create(TestOptions("filter-writer"));
+  auto workers = Participant::Create(TestOptions("filter-readers"));
+  auto tap = Participant::Create(TestOptions("filter-tap"));
+  ASSERT_TRUE(learner.ok() && workers.ok() && tap.ok());
+  KeySet got_a, got_b, got_all;
+  auto key = [](const msg::ActReply& r) { return r.worker_id().to_string() + "/" + std::to_string(r.step()); };
+  ASSERT_TRUE((*workers)->MakeReaderWhere<msg::ActReplyPubSubType>(
+                     topics::kActReply, "rpc", "worker_id", "host/worker-a",
+                     [&](const msg::ActReply& r, const auto&) { got_a.Add(key(r)); })
+                  .ok());
+  ASSERT_TRUE((*workers)->MakeReaderWhere<msg::ActReplyPubSubType>(
+                     topics::kActReply, "rpc", "worker_id", "host/worker-b",
+                     [&](const msg::ActReply& r, const auto&) { got_b.Add(key(r)); })
+                  .ok());
+  ASSERT_TRUE((*tap)->MakeReader<msg::ActReplyPubSubType>(
+                     topics::kActReply, "rpc", [&](const msg::ActReply& r, const auto&) { got_all.Add(key(r)); })
+                  .ok());
+  auto w = (*learner)->MakeWriter<msg::ActReplyPubSubType>(topics::kActReply, "rpc");
+  ASSERT_TRUE(w.ok());
+  for (int i = 0; i < 500 && w->matched() < 3; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_EQ(w->matched(), 3);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the readers' filters reach the writer
+  for (int i = 0; i < 9; ++i) {
+    msg::ActReply r;
+    r.step(i);
+    r.worker_id(i % 3 == 0 ? "host/worker-a" : i % 3 == 1 ? "host/worker-b" : "host/worker-a2");
+    ASSERT_TRUE(w->Write(r)) << i;
+  }
+  EXPECT_EQ(got_all.WaitFor(9, 10), 9u);
+  EXPECT_EQ(got_a.WaitFor(3, 5), 3u);
+  EXPECT_EQ(got_b.WaitFor(3, 5), 3u);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // nothing else comes
+  EXPECT_EQ(got_a.WaitFor(4, 0), 3u);  // not host/worker-a2's: the member must equal the value
+  EXPECT_EQ(got_b.WaitFor(4, 0), 3u);
+}
+
+TEST(DdsFilterTest, AFilterOnAMemberNobodyRegisteredIsRefusedByName) {
+  auto p = Participant::Create(TestOptions("filter-unknown"));
+  ASSERT_TRUE(p.ok());
+  Status st = (*p)->MakeReaderWhere<msg::ActReplyPubSubType>(topics::kActReply, "rpc", "learner_id", "x",
+                                                             [](const msg::ActReply&, const auto&) {});
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("learner_id"), std::string::npos) << st.message();
+  EXPECT_NE(st.message().find("not a member registered"), std::string::npos) << st.message();
+}
+
 // A worker status written by `pub` reaches a reader of `sub` (within 5 s of matching, 10 s to arrive).
 void ExpectStatusArrives(Participant& sub, Participant& pub, const std::string& id) {
   auto seen = std::make_shared<KeySet>();  // the reader outlives this call

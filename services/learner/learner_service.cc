@@ -48,6 +48,18 @@ rollout::Transition TransitionFrom(const msg::Transition& t) {
   return out;
 }
 
+// The reply to `req`, addressed to its worker (whose reader filters on worker_id), code not set.
+msg::ActReply ReplyTo(const msg::ActRequest& req, const std::string& learner_id) {
+  msg::ActReply r;
+  r.protocol(msg::kProtocolVersion);
+  r.learner_id(learner_id);
+  r.worker_id(req.worker_id());
+  r.lease_id(req.lease_id());
+  r.run_id(req.run_id());
+  r.step(req.step());
+  return r;
+}
+
 // Everything needed to (re)start a run on a slot.
 struct Placement {
   int64_t run_id = 0;
@@ -210,8 +222,11 @@ Status LearnerService::Impl::Connect(double discovery_timeout_s) {
   BTRL_ASSIGN_OR_RETURN(status_w_, dds_->MakeWriter<msg::LearnerStatusPubSubType>(topics::kLearnerStatus, "status"));
   BTRL_ASSIGN_OR_RETURN(chunk_w_, dds_->MakeWriter<msg::CheckpointChunkPubSubType>(topics::kCheckpointUp, "bulk"));
   BTRL_ASSIGN_OR_RETURN(weights_w_, dds_->MakeWriter<msg::PolicyWeightsPubSubType>(topics::kWeights, "weights"));
-  BTRL_RETURN_IF_ERROR(dds_->MakeReader<msg::ActRequestPubSubType>(
-      topics::kActRequest, "rpc", [this](const msg::ActRequest& r, const auto&) { OnRequest(r); }));
+  // Only requests addressed to this learner: with several learners on a domain, the others' never
+  // reach this process (filtered at the writers).
+  BTRL_RETURN_IF_ERROR(dds_->MakeReaderWhere<msg::ActRequestPubSubType>(
+      topics::kActRequest, "rpc", "learner_id", options_.learner_id,
+      [this](const msg::ActRequest& r, const auto&) { OnRequest(r); }));
   BTRL_RETURN_IF_ERROR(dds_->MakeReader<msg::RunPlacementPubSubType>(
       topics::kPlacement, "control", [this](const msg::RunPlacement& p, const auto&) { OnPlacement(p); }));
   BTRL_RETURN_IF_ERROR(dds_->MakeReader<msg::CheckpointChunkPubSubType>(
@@ -271,12 +286,7 @@ void LearnerService::Impl::Push(int slot, Work w) {
 }
 
 void LearnerService::Impl::RejectReply(const msg::ActRequest& req, const std::string& why) {
-  msg::ActReply r;
-  r.protocol(msg::kProtocolVersion);
-  r.learner_id(options_.learner_id);
-  r.lease_id(req.lease_id());
-  r.run_id(req.run_id());
-  r.step(req.step());
+  msg::ActReply r = ReplyTo(req, options_.learner_id);
   r.code(msg::REPLY_REJECTED);
   r.message(why.substr(0, 255));
   {
@@ -520,12 +530,7 @@ void LearnerService::Impl::HandleRequest(Slot& slot, const msg::ActRequest& req)
   auto it = slot.runs.find(req.run_id());
   if (it == slot.runs.end() || it->second.epoch != req.run_epoch()) {
     // Placed but not restored yet: ask the worker to retry.
-    msg::ActReply r;
-    r.protocol(msg::kProtocolVersion);
-    r.learner_id(options_.learner_id);
-    r.lease_id(req.lease_id());
-    r.run_id(req.run_id());
-    r.step(req.step());
+    msg::ActReply r = ReplyTo(req, options_.learner_id);
     r.code(msg::REPLY_RETRY);
     r.message("run " + std::to_string(req.run_id()) + " is being restored");
     std::shared_lock<std::shared_mutex> lock(dds_mu_);
@@ -552,12 +557,7 @@ void LearnerService::Impl::HandleRequest(Slot& slot, const msg::ActRequest& req)
     if (!repeat) e.held.push_back(req);
     return;
   }
-  msg::ActReply r;
-  r.protocol(msg::kProtocolVersion);
-  r.learner_id(options_.learner_id);
-  r.lease_id(req.lease_id());
-  r.run_id(req.run_id());
-  r.step(req.step());
+  msg::ActReply r = ReplyTo(req, options_.learner_id);
   r.code(reply->code == ReplyCode::kOk ? msg::REPLY_OK
                                        : reply->code == ReplyCode::kRetry ? msg::REPLY_RETRY : msg::REPLY_REJECTED);
   r.message(reply->message.substr(0, 255));

@@ -118,8 +118,11 @@ int main(int argc, char** argv) {
   // Episode assignments tell us live run ids and epochs to attack.
   static std::atomic<long long> live_run{0};
   static std::atomic<unsigned long long> live_epoch{0};
+  static std::string live_learner;  // guarded by mu: the learner the requests are addressed to
   auto* la = MakeListener<btrl::msg::EpisodeAssignment>([](const btrl::msg::EpisodeAssignment& a) {
     if (!a.cancel()) {
+      std::lock_guard<std::mutex> l(mu);
+      live_learner = a.learner_id().to_string();
       live_run = a.run_id();
       live_epoch = a.run_epoch();
     }
@@ -143,6 +146,10 @@ int main(int argc, char** argv) {
     btrl::msg::ActRequest r;
     r.protocol(btrl::msg::kProtocolVersion);
     r.worker_id("intruder");
+    {
+      std::lock_guard<std::mutex> l(mu);
+      r.learner_id(live_learner);
+    }
     r.lease_id(0xdead);
     r.run_id(live_run);
     r.run_epoch(live_epoch);

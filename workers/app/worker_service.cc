@@ -154,10 +154,14 @@ Status WorkerService::Impl::Connect(double discovery_timeout_s) {
   BTRL_ASSIGN_OR_RETURN(request_w_, dds_->MakeWriter<msg::ActRequestPubSubType>(topics::kActRequest, "rpc"));
   BTRL_ASSIGN_OR_RETURN(summary_w_, dds_->MakeWriter<msg::EpisodeSummaryPubSubType>(topics::kEpisodeSummary, "control"));
   BTRL_ASSIGN_OR_RETURN(status_w_, dds_->MakeWriter<msg::WorkerStatusPubSubType>(topics::kWorkerStatus, "status"));
-  BTRL_RETURN_IF_ERROR(dds_->MakeReader<msg::EpisodeAssignmentPubSubType>(
-      topics::kAssign, "control", [this](const msg::EpisodeAssignment& a, const auto&) { OnAssignment(a); }));
-  BTRL_RETURN_IF_ERROR(dds_->MakeReader<msg::ActReplyPubSubType>(
-      topics::kActReply, "rpc", [this](const msg::ActReply& r, const auto&) { OnReply(r); }));
+  BTRL_RETURN_IF_ERROR(dds_->MakeReaderWhere<msg::EpisodeAssignmentPubSubType>(
+      topics::kAssign, "control", "worker_id", options_.worker_id,
+      [this](const msg::EpisodeAssignment& a, const auto&) { OnAssignment(a); }));
+  // Only this worker's assignments and replies: the scheduler's and learners' writers filter, so
+  // another worker's episode wakes nothing here (every reply used to reach every worker).
+  BTRL_RETURN_IF_ERROR(dds_->MakeReaderWhere<msg::ActReplyPubSubType>(
+      topics::kActReply, "rpc", "worker_id", options_.worker_id,
+      [this](const msg::ActReply& r, const auto&) { OnReply(r); }));
   // The scheduler's view of this worker, for RelinkIfStale. Optional: a DDS-Security identity
   // issued before workers were granted the sweep status may not read it.
   Status watch = dds_->MakeReader<msg::SweepStatusPubSubType>(
@@ -411,6 +415,7 @@ void WorkerService::Impl::RunAssignment(const msg::EpisodeAssignment& a) {
   msg::ActRequest base;
   base.protocol(msg::kProtocolVersion);
   base.worker_id(options_.worker_id);
+  base.learner_id(a.learner_id());
   base.lease_id(a.lease_id());
   base.run_id(a.run_id());
   base.run_epoch(a.run_epoch());
