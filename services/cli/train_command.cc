@@ -240,6 +240,9 @@ int TrainCommand(const std::vector<std::string>& args) {
   f.String("flat-time-limit", &flat_time_limit,
            "sac: bootstrap (SPEC.md §2.2: the way-point budget truncates, unseen) | observed (the budget left "
            "is observed and its end is terminal; docs/results.md)");
+  f.Double("flat-action-bound", &o.task.flat_action_bound,
+           "sac: the largest |dx|, |dz| of one action, m, in (0, 0.5] (SPEC.md §2.2: 0.05; 0.5 is one BT "
+           "MoveRelative's bound, docs/results.md)");
   f.Bool("observe-budget", &o.task.bt_budget_observed,
          "bt-sac on obstacle2d tasks: each AN also observes the way-point budget left (not SPEC.md's "
          "observation; docs/results.md)");
@@ -265,6 +268,9 @@ int TrainCommand(const std::vector<std::string>& args) {
     return Fail("train", "--flat-time-limit is for --method sac (flat SAC), not " + method, 2);
   }
   o.task.flat_budget_observed = flat_time_limit == config::kFlatTimeLimitObserved;
+  if (f.Given("flat-action-bound") && method != "sac") {
+    return Fail("train", "--flat-action-bound is for --method sac (flat SAC), not " + method, 2);
+  }
   if (o.task.bt_budget_observed && method != "bt-sac") {
     return Fail("train", "--observe-budget is for --method bt-sac (step-based), not " + method, 2);
   }

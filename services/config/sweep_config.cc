@@ -199,6 +199,10 @@ Status ValidateSweepConfig(const SweepConfig& raw) {
     }
     if (!flat_sac) return Bad("flat_time_limit", "only method 'sac' (flat SAC) has a time limit to treat");
   }
+  if (c.has_flat_action_bound()) {
+    BTRL_RETURN_IF_ERROR(RealIn("flat_action_bound", c.flat_action_bound(), 0, true, 0.5, false));
+    if (!flat_sac) return Bad("flat_action_bound", "only method 'sac' (flat SAC) takes a flat action");
+  }
   if (c.observe_budget()) {
     if (c.task() != "obstacle2d" && c.task() != "obstacle2d-forbidden") {
       return Bad("observe_budget", "only the obstacle2d tasks have a way-point budget to observe, not " + c.task());

@@ -1,5 +1,6 @@
 #include "services/train/run_options.h"
 
+#include "core/tasks/obstacle2d_rules.h"
 #include "services/config/sweep_config.h"
 
 namespace btrl::train {
@@ -20,6 +21,7 @@ StatusOr<TrainOptions> TrainOptionsFor(const config::SweepConfig& c,
   o.task.tree_file = c.tree_file();
   o.task.training_set = c.training_set();
   o.task.flat_budget_observed = c.flat_time_limit() == config::kFlatTimeLimitObserved;
+  if (c.has_flat_action_bound()) o.task.flat_action_bound = c.flat_action_bound();
   o.task.bt_budget_observed = c.observe_budget();
   o.method = spec.method;
   o.num_contexts = spec.num_contexts;
@@ -82,6 +84,9 @@ config::SweepConfig SweepConfigFor(const TrainOptions& o, int checkpoint_every) 
   c.set_tree_file(o.task.tree_file);
   if (!o.task.training_set.empty()) c.set_training_set(o.task.training_set);  // unset keeps older fingerprints
   if (o.task.flat_budget_observed) c.set_flat_time_limit(config::kFlatTimeLimitObserved);  // likewise
+  if (o.task.flat_action_bound != tasks::obstacle2d::kFlatMoveBound) {
+    c.set_flat_action_bound(o.task.flat_action_bound);  // likewise
+  }
   if (o.task.bt_budget_observed) c.set_observe_budget(true);  // likewise
   c.mutable_evaluation()->set_eval_every(o.eval_every);
   c.mutable_evaluation()->set_num_validation(o.num_validation);

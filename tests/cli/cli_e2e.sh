@@ -78,6 +78,7 @@ expect_error "unknown method" 2 "unknown method 'ppo'" -- "$BTRL" train --method
 expect_error "unknown flag" 2 "unknown flag --contxts" -- "$BTRL" train --contxts 3
 expect_error "a flat time limit on bt-sac" 2 "--flat-time-limit is for --method sac" -- "$BTRL" train --flat-time-limit observed
 expect_error "an unknown flat time limit" 2 "--flat-time-limit must be bootstrap or observed" -- "$BTRL" train --method sac --flat-time-limit never
+expect_error "a flat action bound on bt-sac" 2 "--flat-action-bound is for --method sac" -- "$BTRL" train --flat-action-bound 0.5
 expect_error "bad number" 2 "--episodes: expected an integer" -- "$BTRL" train --episodes lots
 expect_error "K out of range" 2 "K = 3..6" -- "$BTRL" train --K 9
 expect_error "out-of-range context" 2 "context w_o = 0.5 is outside \[0.05, 0.3\]" -- "$BTRL" rollout --context 0.2,0.5,0.4

@@ -23,7 +23,7 @@ FlatStep FlatObstacle2dEnv::Step(std::span<const float> action) {
   BTRL_CHECK(world_.outcome() == tasks::Outcome::kRunning) << "Step after the episode ended";
   const o2d::Vec2 from = world_.position();
   const o2d::Vec2 to = o2d::ClampToWorkspace(
-      {from.x + o2d::kFlatMoveBound * action[0], from.z + o2d::kFlatMoveBound * action[1]});
+      {from.x + move_bound_ * action[0], from.z + move_bound_ * action[1]});
   // A zero-length move (a zero action, or pushing against the workspace edge) still takes one
   // controller step: one way-point where the robot stands, so every step spends budget.
   const int n = std::max(1, o2d::WaypointCount(o2d::Norm(to - from)));

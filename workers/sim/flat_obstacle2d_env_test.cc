@@ -23,6 +23,20 @@ TEST(FlatObstacle2dEnvTest, FullRightActionsCollideWithTheObstacle) {
   EXPECT_EQ(env.world().steps(), 40);
 }
 
+// With the BT's AN bound (flat_action_bound 0.5) one full action is a 0.5 m move: 50 way-points.
+TEST(FlatObstacle2dEnvTest, AWiderActionBoundMovesFurtherPerAction) {
+  FlatObstacle2dEnv env(/*budget_observed=*/false, /*move_bound=*/0.5);
+  ASSERT_TRUE(env.Reset({0.05, 0.05, 0.6}).ok());
+  const float up_right[2] = {0.4f, 1.0f};  // dx 0.2, dz 0.5: 54 way-points of 0.01 or less
+  FlatStep s = env.Step(up_right);
+  ASSERT_FALSE(s.done());
+  EXPECT_EQ(env.world().steps(), 54);
+  float obs[5];
+  env.Observe(obs);
+  EXPECT_NEAR(obs[3], 0.2, 1e-6);
+  EXPECT_NEAR(obs[4], 0.55, 1e-6);
+}
+
 TEST(FlatObstacle2dEnvTest, ReachingTheGoalToleranceSucceedsWithTheCompletionReward) {
   FlatObstacle2dEnv env;
   ASSERT_TRUE(env.Reset({0.05, 0.05, 0.2}).ok());

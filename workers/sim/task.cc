@@ -18,11 +18,12 @@ namespace {
 class Obstacle2dTask final : public rollout::Task {
  public:
   Obstacle2dTask(std::string name, std::shared_ptr<const bt::Tree> tree, std::string source,
-                 bool flat_budget_observed, bool bt_budget_observed)
+                 bool flat_budget_observed, double flat_action_bound, bool bt_budget_observed)
       : name_(std::move(name)),
         tree_(std::move(tree)),
         source_(std::move(source)),
         flat_budget_observed_(flat_budget_observed),
+        flat_action_bound_(flat_action_bound),
         bt_budget_observed_(bt_budget_observed) {}
 
   const std::string& name() const override { return name_; }
@@ -35,7 +36,7 @@ class Obstacle2dTask final : public rollout::Task {
   }
   StatusOr<std::unique_ptr<rollout::FlatEnv>> NewFlatEnv() const override {
     if (name_ != "obstacle2d") return rollout::Task::NewFlatEnv();  // SPEC.md §2.2 defines one
-    return std::unique_ptr<rollout::FlatEnv>(new FlatObstacle2dEnv(flat_budget_observed_));
+    return std::unique_ptr<rollout::FlatEnv>(new FlatObstacle2dEnv(flat_budget_observed_, flat_action_bound_));
   }
 
  private:
@@ -43,6 +44,7 @@ class Obstacle2dTask final : public rollout::Task {
   std::shared_ptr<const bt::Tree> tree_;
   std::string source_;
   bool flat_budget_observed_;
+  double flat_action_bound_;
   bool bt_budget_observed_;
 };
 
@@ -116,8 +118,16 @@ StatusOr<std::unique_ptr<rollout::Task>> MakeObstacle2d(const rollout::TaskOptio
     return InvalidArgumentError("the flat time limit 'observed' is for obstacle2d's flat-SAC environment; " +
                                 options.name + " has none");
   }
-  return std::unique_ptr<rollout::Task>(
-      new Obstacle2dTask(options.name, tree, source, options.flat_budget_observed, options.bt_budget_observed));
+  if (!(options.flat_action_bound > 0 && options.flat_action_bound <= 0.5)) {
+    return InvalidArgumentError("the flat action bound must be in (0, 0.5] m, got " +
+                                std::to_string(options.flat_action_bound));
+  }
+  if (options.flat_action_bound != tasks::obstacle2d::kFlatMoveBound && options.name != "obstacle2d") {
+    return InvalidArgumentError("a flat action bound is for obstacle2d's flat-SAC environment; " + options.name +
+                                " has none");
+  }
+  return std::unique_ptr<rollout::Task>(new Obstacle2dTask(options.name, tree, source, options.flat_budget_observed,
+                                                           options.flat_action_bound, options.bt_budget_observed));
 }
 
 StatusOr<std::unique_ptr<rollout::Task>> MakePivotingWith(
