@@ -76,14 +76,8 @@ PY
 done
 
 # 2. Sweep scaling: 10 runs, in process one after another, then on 2 slots.
-cat >"$T/ten.pbtxt" <<CFG
-name: "bench-scaling"
-task: "obstacle2d"
-methods: ["bt-sac"]
-num_contexts: [1, 5, 10, 20, 30]
-num_seeds: 2
-episodes: $EPISODES
-CFG
+. deploy/bench/scaling_sweep.sh
+scaling_sweep_config bench-scaling "$EPISODES" >"$T/ten.pbtxt"
 # Wall and CPU (user + system) seconds: under load the wall ratio favours one process, so the CPU
 # the service spends beyond the in-process runs is reported too (its overhead, load-independent).
 TIMEFORMAT='%R %U %S'

@@ -16,14 +16,8 @@ DOMAIN=$((40 + $$ % 10))  # 40..49, as service_bench.sh: no test uses them
 cleanup() { pkill -TERM -f "btrl up --domain $DOMAIN " 2>/dev/null || true; rm -rf "$T"; }
 trap cleanup EXIT
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
-cat >"$T/ten.pbtxt" <<CFG
-name: "bench-ab"
-task: "obstacle2d"
-methods: ["bt-sac"]
-num_contexts: [1, 5, 10, 20, 30]
-num_seeds: 2
-episodes: $EPISODES
-CFG
+. "$(dirname "$0")/scaling_sweep.sh"
+scaling_sweep_config bench-ab "$EPISODES" >"$T/ten.pbtxt"
 echo "machine.load_average  $(cut -d' ' -f1-3 /proc/loadavg) (start)"
 # Context switches of every thread of the service's processes, summed (read until they exit).
 switches() {
