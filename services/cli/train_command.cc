@@ -208,6 +208,7 @@ int TrainCommand(const std::vector<std::string>& args) {
   train::TrainOptions o;
   std::string method = "bt-sac", format = "text", out_dir, hidden = "256,256", context_order = "uniform";
   std::string flat_time_limit = config::kFlatTimeLimitBootstrap;
+  double flat_action_bound = 0.05;  // SPEC.md §2.2's; set only when given
   int progress = 100, checkpoint_every = 100;
   std::string db;
   int64_t run_id = 0;
@@ -240,7 +241,7 @@ int TrainCommand(const std::vector<std::string>& args) {
   f.String("flat-time-limit", &flat_time_limit,
            "sac: bootstrap (SPEC.md §2.2: the way-point budget truncates, unseen) | observed (the budget left "
            "is observed and its end is terminal; docs/results.md)");
-  f.Double("flat-action-bound", &o.task.flat_action_bound,
+  f.Double("flat-action-bound", &flat_action_bound,
            "sac: the largest |dx|, |dz| of one action, m, in (0, 0.5] (SPEC.md §2.2: 0.05; 0.5 is one BT "
            "MoveRelative's bound, docs/results.md)");
   f.Bool("observe-budget", &o.task.bt_budget_observed,
@@ -268,8 +269,9 @@ int TrainCommand(const std::vector<std::string>& args) {
     return Fail("train", "--flat-time-limit is for --method sac (flat SAC), not " + method, 2);
   }
   o.task.flat_budget_observed = flat_time_limit == config::kFlatTimeLimitObserved;
-  if (f.Given("flat-action-bound") && method != "sac") {
-    return Fail("train", "--flat-action-bound is for --method sac (flat SAC), not " + method, 2);
+  if (f.Given("flat-action-bound")) {
+    if (method != "sac") return Fail("train", "--flat-action-bound is for --method sac (flat SAC), not " + method, 2);
+    o.task.flat_action_bound = flat_action_bound;
   }
   if (o.task.bt_budget_observed && method != "bt-sac") {
     return Fail("train", "--observe-budget is for --method bt-sac (step-based), not " + method, 2);

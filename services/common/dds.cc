@@ -146,7 +146,7 @@ class MemberEquals final : public eprosima::fastdds::dds::IContentFilter {
     view.length = payload.length;
     view.max_size = payload.max_size;
     view.encapsulation = payload.encapsulation;
-    std::string v;
+    std::string_view v;
     const bool ok = (*read_)(view, &v);
     view.data = nullptr;  // not view's to free
     return ok && v == value_;

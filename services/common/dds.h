@@ -37,6 +37,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/common/status.h"
@@ -86,18 +87,21 @@ inline constexpr int kMaxFilteredReaders = 4096;
 inline constexpr const char* kMemberFilter = "BTRL_MEMBER_EQUALS";
 
 // Reads a string member from a serialised sample; false when the payload does not deserialise.
-using MemberReader = std::function<bool(eprosima::fastrtps::rtps::SerializedPayload_t& payload, std::string* value)>;
+// `value` views the calling thread's last deserialised sample: valid until its next read.
+using MemberReader =
+    std::function<bool(eprosima::fastrtps::rtps::SerializedPayload_t& payload, std::string_view* value)>;
 
 // Makes `member` of the DDS type `type_name` usable in MakeReaderWhere, process-wide: by readers,
 // and by writers of the type filtering for such readers. Done for btrl's types by Participant::Create
 // (services/common/addressed_topics.h).
 void RegisterFilterMember(const std::string& type_name, const std::string& member, MemberReader read);
 
-// RegisterFilterMember for PubSubType's type, `get` returning the member of a deserialised sample.
+// RegisterFilterMember for PubSubType's type, `get` returning a std::string_view of the member of a
+// deserialised sample.
 template <typename PubSubType, typename Get>
 void RegisterFilterMember(const std::string& member, Get get) {
   RegisterFilterMember(PubSubType().getName(), member,
-                       [get](eprosima::fastrtps::rtps::SerializedPayload_t& payload, std::string* value) {
+                       [get](eprosima::fastrtps::rtps::SerializedPayload_t& payload, std::string_view* value) {
                          thread_local PubSubType type;
                          thread_local typename PubSubType::type sample;  // its buffers are reused
                          if (!type.deserialize(&payload, &sample)) return false;

@@ -1,6 +1,5 @@
 #include "services/train/run_options.h"
 
-#include "core/tasks/obstacle2d_rules.h"
 #include "services/config/sweep_config.h"
 
 namespace btrl::train {
@@ -84,9 +83,7 @@ config::SweepConfig SweepConfigFor(const TrainOptions& o, int checkpoint_every) 
   c.set_tree_file(o.task.tree_file);
   if (!o.task.training_set.empty()) c.set_training_set(o.task.training_set);  // unset keeps older fingerprints
   if (o.task.flat_budget_observed) c.set_flat_time_limit(config::kFlatTimeLimitObserved);  // likewise
-  if (o.task.flat_action_bound != tasks::obstacle2d::kFlatMoveBound) {
-    c.set_flat_action_bound(o.task.flat_action_bound);  // likewise
-  }
+  if (o.task.flat_action_bound.has_value()) c.set_flat_action_bound(*o.task.flat_action_bound);  // likewise
   if (o.task.bt_budget_observed) c.set_observe_budget(true);  // likewise
   c.mutable_evaluation()->set_eval_every(o.eval_every);
   c.mutable_evaluation()->set_num_validation(o.num_validation);

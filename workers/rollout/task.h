@@ -34,8 +34,9 @@ struct TaskOptions {
   // The flat-SAC environment (NewFlatEnv) observes its way-point budget and ends at it as a
   // terminal, instead of a bootstrapped truncation it cannot see (sim/flat_obstacle2d_env.h).
   bool flat_budget_observed = false;
-  // The largest |dx|, |dz| of one flat-SAC action, m (SPEC.md §2.2: 0.05).
-  double flat_action_bound = 0.05;
+  // The largest |dx|, |dz| of one flat-SAC action, m; unset: the task's own (obstacle2d: SPEC.md
+  // §2.2's 0.05). Tasks without a flat environment reject a set value.
+  std::optional<double> flat_action_bound;
   // The BT worlds of the obstacle2d tasks add the way-point budget left to the state a step-based
   // upper level observes (sim/obstacle2d_world.h).
   bool bt_budget_observed = false;

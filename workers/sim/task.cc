@@ -118,16 +118,16 @@ StatusOr<std::unique_ptr<rollout::Task>> MakeObstacle2d(const rollout::TaskOptio
     return InvalidArgumentError("the flat time limit 'observed' is for obstacle2d's flat-SAC environment; " +
                                 options.name + " has none");
   }
-  if (!(options.flat_action_bound > 0 && options.flat_action_bound <= 0.5)) {
-    return InvalidArgumentError("the flat action bound must be in (0, 0.5] m, got " +
-                                std::to_string(options.flat_action_bound));
+  const double bound = options.flat_action_bound.value_or(tasks::obstacle2d::kFlatMoveBound);
+  if (!(bound > 0 && bound <= 0.5)) {
+    return InvalidArgumentError("the flat action bound must be in (0, 0.5] m, got " + std::to_string(bound));
   }
-  if (options.flat_action_bound != tasks::obstacle2d::kFlatMoveBound && options.name != "obstacle2d") {
+  if (options.flat_action_bound.has_value() && options.name != "obstacle2d") {
     return InvalidArgumentError("a flat action bound is for obstacle2d's flat-SAC environment; " + options.name +
                                 " has none");
   }
   return std::unique_ptr<rollout::Task>(new Obstacle2dTask(options.name, tree, source, options.flat_budget_observed,
-                                                           options.flat_action_bound, options.bt_budget_observed));
+                                                           bound, options.bt_budget_observed));
 }
 
 StatusOr<std::unique_ptr<rollout::Task>> MakePivotingWith(
