@@ -86,6 +86,9 @@ int UpCommand(const std::vector<std::string>& args) {
         "sweep on 2 cores)");
   f.Int("workers", &workers, "simulation workers (0: slots x runs-per-slot x train-window + 1)");
   f.String("log-dir", &log_dir, "per-process logs (default <db>.logs)");
+  bool no_local_channel = false;
+  f.Bool("no-local-channel", &no_local_channel,
+         "action requests and replies over DDS only (default: between the learner and the workers over Unix sockets)");
   AddDdsFlags(f, &d);
   if (auto exit_code = f.ParseCommandLine(args)) return *exit_code;
   if (!f.positional().empty()) return Fail("up", "unexpected argument '" + f.positional()[0] + "'", 2);
@@ -132,12 +135,13 @@ int UpCommand(const std::vector<std::string>& args) {
   children.push_back({"scheduler", with_dds({"scheduler", "--db", db, "--runs-per-slot", std::to_string(runs_per_slot),
                                                       "--train-window", std::to_string(train_window)},
                                             "scheduler")});
-  children.push_back({"learner", with_dds({"learner", "--slots", std::to_string(slots), "--id",
-                                            service::HostName() + "/learner"},
-                                           "learner")});
+  std::vector<std::string> learner = {"learner", "--slots", std::to_string(slots), "--id", service::HostName() + "/learner"};
+  if (no_local_channel) learner.push_back("--no-local-channel");
+  children.push_back({"learner", with_dds(learner, "learner")});
   for (int i = 0; i < workers; ++i) {
-    const std::string id = service::HostName() + "/worker-" + std::to_string(i);
-    children.push_back({"worker-" + std::to_string(i), with_dds({"worker", "--id", id}, "worker-" + std::to_string(i))});
+    std::vector<std::string> worker = {"worker", "--id", service::HostName() + "/worker-" + std::to_string(i)};
+    if (no_local_channel) worker.push_back("--no-local-channel");
+    children.push_back({"worker-" + std::to_string(i), with_dds(worker, "worker-" + std::to_string(i))});
   }
   static std::atomic<bool> stop{false};
   service::StopOnSignals(&stop);

@@ -15,6 +15,9 @@ int WorkerCommand(const std::vector<std::string>& args) {
   Flags f("worker");
   f.String("id", &o.worker_id, "this worker's id (default <host>/worker-<pid>); unique in a sweep");
   f.Double("action-timeout", &o.action_timeout_s, "seconds to wait for the learner's answer before the episode fails");
+  bool no_local_channel = false;
+  f.Bool("no-local-channel", &no_local_channel,
+         "send every action request over DDS, also to a learner on this host (default: those over a Unix socket)");
   f.Bool("hardware", &hardware, "a hardware worker: runs only hardware tasks (pivoting-hw) on the robot named by --robot");
   f.String("robot", &hw.robot_id, "with --hardware: the robot bridge's id (topics rt/btrl/robot/<id>/..., e.g. btrl robot-sim --robot-id)");
   f.Double("bridge-max-age-ms", &max_age_ms, "with --hardware: a robot state older than this is refused and aborts the episode");
@@ -23,6 +26,7 @@ int WorkerCommand(const std::vector<std::string>& args) {
   AddDdsFlags(f, &o.dds);
   if (auto exit_code = f.ParseCommandLine(args)) return *exit_code;
   if (!f.positional().empty()) return Fail("worker", "unexpected argument '" + f.positional()[0] + "'", 2);
+  o.local_channel = !no_local_channel;
   if (hardware) {
     if (hw.robot_id.empty()) return Fail("worker", "--hardware needs --robot ID", 2);
     if (!(max_age_ms > 0)) return Fail("worker", "--bridge-max-age-ms must be > 0", 2);

@@ -10,7 +10,7 @@ add_custom_command(
   DEPENDS ${BTRL_PROFILES_XML} ${CMAKE_CURRENT_SOURCE_DIR}/embed_profiles.cmake
   COMMENT "embed deploy/dds/btrl_profiles.xml"
   VERBATIM)
-add_library(btrl_dds dds.cc addressed_topics.cc process.cc checkpoint_chunks.cc stale_link.cc ${BTRL_PROFILES_H})
+add_library(btrl_dds dds.cc addressed_topics.cc local_channel.cc process.cc checkpoint_chunks.cc stale_link.cc ${BTRL_PROFILES_H})
 target_include_directories(btrl_dds PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(btrl_dds PUBLIC btrl_dds_types btrl_dds_security btrl_common fastrtps fastcdr)
 
@@ -19,4 +19,4 @@ target_link_libraries(btrl_dds PUBLIC btrl_dds_types btrl_dds_security btrl_comm
 add_library(btrl_dds_security dds_security.cc)
 target_link_libraries(btrl_dds_security PUBLIC btrl_pki btrl_common fastrtps)
 
-btrl_test(NAME dds_test SOURCES dds_test.cc checkpoint_chunks_test.cc stale_link_test.cc LIBS btrl_dds TIMEOUT 120)
+btrl_test(NAME dds_test SOURCES dds_test.cc checkpoint_chunks_test.cc stale_link_test.cc local_channel_test.cc LIBS btrl_dds TIMEOUT 120)

@@ -1,5 +1,7 @@
 #include "services/learner/learner_service.h"
 
+#include <poll.h>
+#include <sys/eventfd.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -8,6 +10,7 @@
 #include <deque>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <shared_mutex>
 #include <thread>
@@ -19,6 +22,7 @@
 #include "services/common/process.h"
 #include "services/common/stale_link.h"
 #include "services/common/checkpoint_chunks.h"
+#include "services/common/local_channel.h"
 #include "services/common/topics.h"
 #include "services/learner/run_server.h"
 #include "services/train/run_options.h"
@@ -71,11 +75,23 @@ struct Placement {
   std::string rows;   // replay rows for it
 };
 
+// A worker's connection over the same-host channel (services/common/local_channel.h). The slot
+// serving its run owns it; held requests share it to be answered on it.
+struct LocalPeer {
+  dds::LocalConnection conn;
+};
+
 struct Work {
   enum Kind { kRequest, kPlace, kDrop } kind = kRequest;
   msg::ActRequest request;
+  std::shared_ptr<LocalPeer> peer;  // kRequest: arrived on this connection (else over DDS)
   std::shared_ptr<Placement> place;
   int64_t run_id = 0;
+};
+
+struct HeldRequest {
+  msg::ActRequest request;
+  std::shared_ptr<LocalPeer> peer;
 };
 
 struct Assembly {
@@ -101,15 +117,16 @@ class LearnerService::Impl {
   struct RunEntry {
     uint64_t epoch = 0;
     std::unique_ptr<RunServer> server;
-    std::deque<msg::ActRequest> held;
+    std::deque<HeldRequest> held;
     bool trained = false;  // reported in trained_ (its last training episode is done)
   };
   struct Slot {
     std::thread thread;
     std::mutex mu;
-    std::condition_variable cv;
+    int wake_fd = -1;  // eventfd: Push signals it; the slot thread polls it beside its peers
     std::deque<Work> queue;
     std::map<int64_t, RunEntry> runs;  // slot thread only
+    std::vector<std::shared_ptr<LocalPeer>> peers;  // slot thread only
     // Published view, guarded by view_mu.
     std::mutex view_mu;
     std::vector<msg::HostedRun> view;
@@ -127,12 +144,21 @@ class LearnerService::Impl {
   void Shutdown();
   void Push(int slot, Work w);
   void SlotLoop(int index);
-  void HandleRequest(Slot& slot, const msg::ActRequest& req);
+  void HandleRequest(Slot& slot, const msg::ActRequest& req, const std::shared_ptr<LocalPeer>& peer);
+  // Reads one request from a peer of the slot's and serves it; false: the peer is gone.
+  bool ServeLocal(int index, const std::shared_ptr<LocalPeer>& peer, std::string* bytes);
+  // The same-host channel's listener: accepts a connection and hands it, with its first request,
+  // to the slot of the run it asks for.
+  void AcceptLoop();
+  // The slot serving `r`'s run, or -1 after answering it with the reason it is refused (on `peer`
+  // when it came on one).
+  int Route(const msg::ActRequest& r, const std::shared_ptr<LocalPeer>& peer);
+  bool SendReply(const msg::ActReply& r, const std::shared_ptr<LocalPeer>& peer);
   void HandlePlace(Slot& slot, Placement& p);
   void AfterHandled(Slot& slot, int64_t run_id, RunEntry& e);
   void PublishCheckpoint(int64_t run_id, uint64_t epoch, const CheckpointOut& c);
   void PublishWeights(int64_t run_id, const rl::PolicySnapshot& s);
-  void RejectReply(const msg::ActRequest& req, const std::string& why);
+  void RejectReply(const msg::ActRequest& req, const std::string& why, const std::shared_ptr<LocalPeer>& peer);
   void UpdateView(Slot& slot, double busy_s);
   void OnRequest(const msg::ActRequest& r);
   void OnPlacement(const msg::RunPlacement& p);
@@ -156,6 +182,8 @@ class LearnerService::Impl {
   dds::Writer<msg::CheckpointChunk> chunk_w_;
   dds::Writer<msg::PolicyWeights> weights_w_;
   std::vector<std::unique_ptr<Slot>> slots_;
+  std::optional<dds::LocalListener> listener_;  // the same-host channel, when allowed
+  std::thread acceptor_;
 
   std::mutex route_mu_;  // guards the maps below
   std::map<int64_t, int> route_;  // run -> slot
@@ -205,11 +233,28 @@ void LearnerService::Impl::Warn(const std::string& what) {
 }
 
 Status LearnerService::Impl::Init() {
-  for (int i = 0; i < options_.slots; ++i) slots_.push_back(std::make_unique<Slot>());
+  for (int i = 0; i < options_.slots; ++i) {
+    slots_.push_back(std::make_unique<Slot>());
+    slots_.back()->wake_fd = eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);
+    if (slots_.back()->wake_fd < 0) return InternalError(std::string("eventfd: ") + std::strerror(errno));
+  }
   BTRL_RETURN_IF_ERROR(Connect());
+  if (options_.local_channel && dds::LocalChannelAllowed(options_.dds)) {
+    auto path = dds::LocalChannelPath(options_.dds.domain_id, options_.learner_id);
+    StatusOr<dds::LocalListener> listener = path.ok() ? dds::LocalListener::Listen(*path) : path.status();
+    if (listener.ok()) {
+      listener_ = std::move(*listener);
+      BTRL_LOG(INFO) << "learner " << options_.learner_id << ": workers on this host are served over "
+                     << listener_->path() << " (the same-host action channel), others over DDS";
+    } else {
+      BTRL_LOG(WARNING) << "learner " << options_.learner_id << ": no same-host action channel, every worker over DDS: "
+                        << listener.status().message();
+    }
+  }
   for (int i = 0; i < options_.slots; ++i) {
     slots_[i]->thread = std::thread([this, i] { SlotLoop(i); });
   }
+  if (listener_.has_value()) acceptor_ = std::thread([this] { AcceptLoop(); });
   return Status::Ok();
 }
 
@@ -268,9 +313,14 @@ void LearnerService::Impl::RelinkIfStale() {
 
 void LearnerService::Impl::Shutdown() {
   stop_.store(true);
-  for (auto& s : slots_) s->cv.notify_all();
+  for (auto& s : slots_) {
+    if (s->wake_fd >= 0) eventfd_write(s->wake_fd, 1);
+  }
+  if (acceptor_.joinable()) acceptor_.join();
   for (auto& s : slots_) {
     if (s->thread.joinable()) s->thread.join();
+    if (s->wake_fd >= 0) close(s->wake_fd);
+    s->wake_fd = -1;
   }
   dds_.reset();  // readers first (see dds.h), so no callback touches the slots below
   slots_.clear();
@@ -282,14 +332,15 @@ void LearnerService::Impl::Push(int slot, Work w) {
     std::lock_guard<std::mutex> lock(s.mu);
     s.queue.push_back(std::move(w));
   }
-  s.cv.notify_one();
+  eventfd_write(s.wake_fd, 1);
 }
 
-void LearnerService::Impl::RejectReply(const msg::ActRequest& req, const std::string& why) {
+void LearnerService::Impl::RejectReply(const msg::ActRequest& req, const std::string& why,
+                                      const std::shared_ptr<LocalPeer>& peer) {
   msg::ActReply r = ReplyTo(req, options_.learner_id);
   r.code(msg::REPLY_REJECTED);
   r.message(why.substr(0, 255));
-  {
+  if (peer == nullptr || !peer->conn.Send(dds::Encode<msg::ActReplyPubSubType>(r))) {
     std::shared_lock<std::shared_mutex> lock(dds_mu_, std::try_to_lock);
     if (lock.owns_lock()) reply_w_.Write(r);  // else a relink is under way: the worker asks again
   }
@@ -297,11 +348,20 @@ void LearnerService::Impl::RejectReply(const msg::ActRequest& req, const std::st
 }
 
 void LearnerService::Impl::OnRequest(const msg::ActRequest& r) {
+  const int slot = Route(r, nullptr);
+  if (slot < 0) return;
+  Work w;
+  w.kind = Work::kRequest;
+  w.request = r;
+  Push(slot, std::move(w));
+}
+
+int LearnerService::Impl::Route(const msg::ActRequest& r, const std::shared_ptr<LocalPeer>& peer) {
   if (r.protocol() != msg::kProtocolVersion) {
     ++rejected_malformed_;
     RejectReply(r, "protocol version " + std::to_string(r.protocol()) + ", this learner speaks " +
-                       std::to_string(msg::kProtocolVersion));
-    return;
+                       std::to_string(msg::kProtocolVersion), peer);
+    return -1;
   }
   int slot = -1;
   uint64_t epoch = 0;
@@ -315,19 +375,70 @@ void LearnerService::Impl::OnRequest(const msg::ActRequest& r) {
   }
   if (slot < 0) {
     ++rejected_unknown_;
-    RejectReply(r, "run " + std::to_string(r.run_id()) + " is not hosted by this learner");
-    return;
+    RejectReply(r, "run " + std::to_string(r.run_id()) + " is not hosted by this learner", peer);
+    return -1;
   }
   if (r.run_epoch() != epoch) {
     ++rejected_stale_;
     RejectReply(r, "run " + std::to_string(r.run_id()) + " placement " + std::to_string(r.run_epoch()) +
-                       " is stale (serving placement " + std::to_string(epoch) + ")");
-    return;
+                       " is stale (serving placement " + std::to_string(epoch) + ")", peer);
+    return -1;
   }
-  Work w;
-  w.kind = Work::kRequest;
-  w.request = r;
-  Push(slot, std::move(w));
+  return slot;
+}
+
+void LearnerService::Impl::AcceptLoop() {
+  std::string bytes;
+  while (!stop_.load()) {
+    std::optional<dds::LocalConnection> c = listener_->Accept(/*timeout_ms=*/100);
+    if (!c.has_value()) continue;
+    auto peer = std::make_shared<LocalPeer>();
+    peer->conn = std::move(*c);
+    // The first request names the run, and so the slot that owns the connection from here.
+    if (peer->conn.Receive(&bytes, /*timeout_ms=*/1000) != dds::LocalConnection::Received::kMessage) continue;
+    msg::ActRequest r;
+    if (!dds::Decode<msg::ActRequestPubSubType>(bytes, &r)) {
+      ++rejected_malformed_;
+      Warn("dropped a same-host connection whose first message is not an action request");
+      continue;
+    }
+    const int slot = Route(r, peer);
+    if (slot < 0) continue;
+    Work w;
+    w.kind = Work::kRequest;
+    w.request = std::move(r);
+    w.peer = std::move(peer);
+    Push(slot, std::move(w));
+  }
+}
+
+bool LearnerService::Impl::ServeLocal(int index, const std::shared_ptr<LocalPeer>& peer, std::string* bytes) {
+  switch (peer->conn.Receive(bytes, /*timeout_ms=*/0)) {
+    case dds::LocalConnection::Received::kClosed: return false;
+    case dds::LocalConnection::Received::kTimeout: return true;
+    case dds::LocalConnection::Received::kMessage: break;
+  }
+  msg::ActRequest r;
+  if (!dds::Decode<msg::ActRequestPubSubType>(*bytes, &r)) {
+    ++rejected_malformed_;
+    Warn("closed a same-host connection that sent a message that is not an action request");
+    return false;
+  }
+  const int slot = Route(r, peer);
+  if (slot < 0) return true;
+  if (slot != index) {
+    // The run moved to another slot (dropped and placed again): answer over DDS and close, so the
+    // worker connects again and the acceptor hands the new connection to that slot.
+    Work w;
+    w.kind = Work::kRequest;
+    w.request = std::move(r);
+    Push(slot, std::move(w));
+    return false;
+  }
+  const double t0 = service::MonotonicSeconds();
+  HandleRequest(*slots_[index], r, peer);
+  UpdateView(*slots_[index], service::MonotonicSeconds() - t0);
+  return true;
 }
 
 void LearnerService::Impl::OnPlacement(const msg::RunPlacement& p) {
@@ -480,18 +591,45 @@ void LearnerService::Impl::TryPlace(int64_t run_id) {
 void LearnerService::Impl::SlotLoop(int index) {
   rl::ConfigureLearnerMath();
   Slot& slot = *slots_[index];
+  std::vector<pollfd> fds;
+  std::string bytes;
   while (!stop_.load()) {
     Work w;
+    bool have = false;
     {
-      std::unique_lock<std::mutex> lock(slot.mu);
-      slot.cv.wait_for(lock, std::chrono::milliseconds(100), [&] { return stop_.load() || !slot.queue.empty(); });
-      if (slot.queue.empty()) continue;
-      w = std::move(slot.queue.front());
-      slot.queue.pop_front();
+      std::lock_guard<std::mutex> lock(slot.mu);
+      if (!slot.queue.empty()) {
+        w = std::move(slot.queue.front());
+        slot.queue.pop_front();
+        have = true;
+      }
+    }
+    if (!have) {
+      // Wait for queued work (DDS callbacks, the acceptor) or a request on one of the slot's
+      // same-host connections: the slot thread itself is what a worker's request wakes.
+      fds.assign(1, pollfd{slot.wake_fd, POLLIN, 0});
+      for (const auto& p : slot.peers) fds.push_back(pollfd{p->conn.fd(), POLLIN, 0});
+      if (poll(fds.data(), fds.size(), /*timeout_ms=*/100) <= 0) continue;
+      if (fds[0].revents != 0) {
+        eventfd_t drained;
+        eventfd_read(slot.wake_fd, &drained);
+      }
+      std::vector<std::shared_ptr<LocalPeer>> ready;
+      for (size_t k = 1; k < fds.size(); ++k) {
+        if (fds[k].revents != 0) ready.push_back(slot.peers[k - 1]);
+      }
+      for (const auto& p : ready) {
+        if (!ServeLocal(index, p, &bytes)) p->conn.Close();
+      }
+      std::erase_if(slot.peers, [](const auto& p) { return !p->conn.open(); });
+      continue;
+    }
+    if (w.peer != nullptr && std::find(slot.peers.begin(), slot.peers.end(), w.peer) == slot.peers.end()) {
+      slot.peers.push_back(w.peer);  // a new connection the acceptor handed over
     }
     const double t0 = service::MonotonicSeconds();
     switch (w.kind) {
-      case Work::kRequest: HandleRequest(slot, w.request); break;
+      case Work::kRequest: HandleRequest(slot, w.request, w.peer); break;
       case Work::kPlace: HandlePlace(slot, *w.place); break;
       case Work::kDrop: slot.runs.erase(w.run_id); break;
     }
@@ -526,15 +664,23 @@ void LearnerService::Impl::HandlePlace(Slot& slot, Placement& p) {
   status_due_.store(true);  // the scheduler hands out the run's episodes once it hears of it
 }
 
-void LearnerService::Impl::HandleRequest(Slot& slot, const msg::ActRequest& req) {
+bool LearnerService::Impl::SendReply(const msg::ActReply& r, const std::shared_ptr<LocalPeer>& peer) {
+  if (peer != nullptr && peer->conn.open()) {
+    if (peer->conn.Send(dds::Encode<msg::ActReplyPubSubType>(r))) return true;
+    peer->conn.Close();  // the worker is gone or its connection broke: DDS, where it asks again
+  }
+  std::shared_lock<std::shared_mutex> lock(dds_mu_);
+  return reply_w_.Write(r);
+}
+
+void LearnerService::Impl::HandleRequest(Slot& slot, const msg::ActRequest& req, const std::shared_ptr<LocalPeer>& peer) {
   auto it = slot.runs.find(req.run_id());
   if (it == slot.runs.end() || it->second.epoch != req.run_epoch()) {
     // Placed but not restored yet: ask the worker to retry.
     msg::ActReply r = ReplyTo(req, options_.learner_id);
     r.code(msg::REPLY_RETRY);
     r.message("run " + std::to_string(req.run_id()) + " is being restored");
-    std::shared_lock<std::shared_mutex> lock(dds_mu_);
-    reply_w_.Write(r);
+    SendReply(r, peer);
     return;
   }
   RunEntry& e = it->second;
@@ -551,10 +697,10 @@ void LearnerService::Impl::HandleRequest(Slot& slot, const msg::ActRequest& req)
   auto reply = e.server->Handle(a);
   if (!reply.has_value()) {
     // A worker repeats an unanswered request (best-effort topics): keep one copy of each.
-    const bool repeat = std::any_of(e.held.begin(), e.held.end(), [&](const msg::ActRequest& h) {
-      return h.lease_id() == req.lease_id() && h.step() == req.step() && h.end() == req.end();
+    const bool repeat = std::any_of(e.held.begin(), e.held.end(), [&](const HeldRequest& h) {
+      return h.request.lease_id() == req.lease_id() && h.request.step() == req.step() && h.request.end() == req.end();
     });
-    if (!repeat) e.held.push_back(req);
+    if (!repeat) e.held.push_back({req, peer});
     return;
   }
   msg::ActReply r = ReplyTo(req, options_.learner_id);
@@ -564,11 +710,7 @@ void LearnerService::Impl::HandleRequest(Slot& slot, const msg::ActRequest& req)
   r.action(reply->action);
   r.env_steps(reply->env_steps);
   r.gradient_steps(reply->gradient_steps);
-  bool written;
-  {
-    std::shared_lock<std::shared_mutex> lock(dds_mu_);
-    written = reply_w_.Write(r);
-  }
+  const bool written = SendReply(r, peer);
   if (!written && (++reply_write_failures_ == 1 || reply_write_failures_ % 1000 == 0)) {
     Warn("could not publish an action reply (" + std::to_string(reply_write_failures_) +
          " so far); the worker will ask again");
@@ -580,9 +722,9 @@ void LearnerService::Impl::HandleRequest(Slot& slot, const msg::ActRequest& req)
   }
   AfterHandled(slot, req.run_id(), e);
   if (e.server->episodes_done() != before && !e.held.empty()) {
-    std::deque<msg::ActRequest> held;
+    std::deque<HeldRequest> held;
     held.swap(e.held);
-    for (const msg::ActRequest& h : held) HandleRequest(slot, h);
+    for (const HeldRequest& h : held) HandleRequest(slot, h.request, h.peer);
   }
 }
 

@@ -26,6 +26,9 @@ struct LearnerOptions {
   std::string learner_id;  // empty: "<host>/learner-<pid>"
   int slots = 0;           // 0: one per core
   dds::DdsOptions dds;
+  // Serve workers on this host over the same-host action channel too (services/common/local_channel.h;
+  // only with the btrl_local profile and DDS-Security off).
+  bool local_channel = true;
 };
 
 class LearnerService {

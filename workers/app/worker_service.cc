@@ -15,6 +15,7 @@
 
 #include "core/common/logging.h"
 #include "idl/dds/btrlPubSubTypes.h"
+#include "services/common/local_channel.h"
 #include "services/common/process.h"
 #include "services/common/stale_link.h"
 #include "services/common/topics.h"
@@ -80,6 +81,22 @@ class WorkerService::Impl {
   void RunAssignment(const msg::EpisodeAssignment& a);
   // Sends `req` and waits for its reply (same lease and step), resending on RETRY.
   StatusOr<msg::ActReply> Call(msg::ActRequest req);
+  // One exchange over DDS: the reply, or why none came by the deadline.
+  StatusOr<msg::ActReply> CallDds(const msg::ActRequest& req, double deadline);
+  // One exchange over the same-host channel; nullopt: no channel to the run's learner, or it
+  // broke, so the exchange goes over DDS.
+  StatusOr<std::optional<msg::ActReply>> CallLocal(const msg::ActRequest& req, double deadline);
+  // A connection to the learner serving req's run placement, made on first use; null if there
+  // is none (a learner on another host, an older one, or the channel not allowed).
+  struct LocalLink {
+    std::string learner_id;
+    int64_t run_id = 0;
+    uint64_t epoch = 0;
+    dds::LocalConnection conn;
+  };
+  LocalLink* LinkFor(const msg::ActRequest& req);
+  static constexpr size_t kMaxLinks = 8;
+  static constexpr double kLinkRetryS = 5.0;  // after a failed connect to a learner
   bool Cancelled(uint64_t lease);
   bool Stopping() const { return stop_.load() || (external_stop_ != nullptr && external_stop_->load()); }
   void PublishStatus();
@@ -110,6 +127,11 @@ class WorkerService::Impl {
   double unmatched_since_ = 0;
   static constexpr double kUnmatchedRelinkS = 10.0;
 
+  // The same-host action channel (services/common/local_channel.h), used by the episode thread only.
+  bool local_channel_ = false;
+  std::list<LocalLink> links_;                   // most recently used first, at most kMaxLinks
+  std::map<std::string, double> no_link_until_;  // learner id -> when to try connecting again
+
   std::mutex mu_;
   std::condition_variable cv_;
   std::deque<msg::EpisodeAssignment> queue_;
@@ -138,6 +160,7 @@ StatusOr<std::unique_ptr<WorkerService>> WorkerService::Create(const WorkerOptio
 }
 
 Status WorkerService::Impl::Init() {
+  local_channel_ = options_.local_channel && dds::LocalChannelAllowed(options_.dds);
   BTRL_RETURN_IF_ERROR(Connect());
   // The robot bridge has a participant of its own, kept when the service one is re-created.
   if (options_.hardware.has_value()) {
@@ -260,41 +283,16 @@ bool WorkerService::Impl::Cancelled(uint64_t lease) {
 StatusOr<msg::ActReply> WorkerService::Impl::Call(msg::ActRequest req) {
   const double deadline = service::MonotonicSeconds() + options_.action_timeout_s;
   for (;;) {
-    {
-      std::lock_guard<std::mutex> lock(mu_);
-      reply_.reset();
+    std::optional<msg::ActReply> local;
+    if (local_channel_) {
+      BTRL_ASSIGN_OR_RETURN(local, CallLocal(req, deadline));
     }
-    double next_send = service::MonotonicSeconds();
-    double resend_after = kFirstResendS;
-    int sent = 0;
-    std::unique_lock<std::mutex> lock(mu_);
-    for (;;) {
-      if (Cancelled(req.lease_id())) return CancelledError("the episode's lease was cancelled");
-      if (reply_.has_value() && reply_->step() == req.step()) break;
-      reply_.reset();
-      const double now = service::MonotonicSeconds();
-      if (now > deadline) {
-        if (sent > 0) ++unanswered_calls_;
-        return UnavailableError("no reply from the learner of run " + std::to_string(req.run_id()) + " within " +
-                                std::to_string(options_.action_timeout_s) + " s (" +
-                                (sent == 0 ? "no learner reader matched" : "request sent " + std::to_string(sent) + " times") +
-                                ")");
-      }
-      if (now >= next_send && request_w_.matched() > 0) {
-        lock.unlock();
-        const bool ok = request_w_.Write(req);
-        lock.lock();
-        if (!ok) return UnavailableError("could not publish the action request");
-        ++sent;
-        next_send = now + resend_after;
-        resend_after = std::min(kMaxResendS, 2 * resend_after);
-        continue;  // the reply may have come while unlocked
-      }
-      cv_.wait_for(lock, std::chrono::milliseconds(sent == 0 ? 5 : 50));
+    msg::ActReply r;
+    if (local.has_value()) {
+      r = std::move(*local);
+    } else {
+      BTRL_ASSIGN_OR_RETURN(r, CallDds(req, deadline));
     }
-    msg::ActReply r = *reply_;
-    reply_.reset();
-    lock.unlock();
     unanswered_calls_ = 0;
     if (r.code() == msg::REPLY_OK) return r;
     if (r.code() == msg::REPLY_REJECTED) return FailedPreconditionError("the learner refused: " + r.message().to_string());
@@ -304,6 +302,117 @@ StatusOr<msg::ActReply> WorkerService::Impl::Call(msg::ActRequest req) {
                               std::to_string(options_.action_timeout_s) + " s: " + r.message().to_string());
     }
   }
+}
+
+StatusOr<msg::ActReply> WorkerService::Impl::CallDds(const msg::ActRequest& req, double deadline) {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    reply_.reset();
+  }
+  double next_send = service::MonotonicSeconds();
+  double resend_after = kFirstResendS;
+  int sent = 0;
+  std::unique_lock<std::mutex> lock(mu_);
+  for (;;) {
+    if (Cancelled(req.lease_id())) return CancelledError("the episode's lease was cancelled");
+    if (reply_.has_value() && reply_->step() == req.step()) break;
+    reply_.reset();
+    const double now = service::MonotonicSeconds();
+    if (now > deadline) {
+      if (sent > 0) ++unanswered_calls_;
+      return UnavailableError("no reply from the learner of run " + std::to_string(req.run_id()) + " within " +
+                              std::to_string(options_.action_timeout_s) + " s (" +
+                              (sent == 0 ? "no learner reader matched" : "request sent " + std::to_string(sent) + " times") +
+                              ")");
+    }
+    if (now >= next_send && request_w_.matched() > 0) {
+      lock.unlock();
+      const bool ok = request_w_.Write(req);
+      lock.lock();
+      if (!ok) return UnavailableError("could not publish the action request");
+      ++sent;
+      next_send = now + resend_after;
+      resend_after = std::min(kMaxResendS, 2 * resend_after);
+      continue;  // the reply may have come while unlocked
+    }
+    cv_.wait_for(lock, std::chrono::milliseconds(sent == 0 ? 5 : 50));
+  }
+  msg::ActReply r = *reply_;
+  reply_.reset();
+  return r;
+}
+
+// The same schedule as CallDds (resends after 0.2 s, doubling up to 2 s), on the connection to the
+// run's learner; the episode thread waits in the socket itself, so the learner's reply wakes it
+// directly. Any failure of the connection hands the exchange to DDS, where the learner answers a
+// repeat from its cache.
+StatusOr<std::optional<msg::ActReply>> WorkerService::Impl::CallLocal(const msg::ActRequest& req, double deadline) {
+  LocalLink* link = LinkFor(req);
+  if (link == nullptr) return std::optional<msg::ActReply>();
+  const std::string bytes = dds::Encode<msg::ActRequestPubSubType>(req);
+  if (bytes.empty() || bytes.size() > dds::kLocalMaxMessage) return std::optional<msg::ActReply>();
+  auto drop = [&] {
+    links_.remove_if([&](const LocalLink& l) { return &l == link; });
+    return std::optional<msg::ActReply>();
+  };
+  double next_send = service::MonotonicSeconds();
+  double resend_after = kFirstResendS;
+  int sent = 0;
+  std::string in;
+  for (;;) {
+    if (Cancelled(req.lease_id())) return CancelledError("the episode's lease was cancelled");
+    const double now = service::MonotonicSeconds();
+    if (now > deadline) {
+      ++unanswered_calls_;
+      return UnavailableError("no reply from the learner of run " + std::to_string(req.run_id()) + " within " +
+                              std::to_string(options_.action_timeout_s) + " s (request sent " + std::to_string(sent) +
+                              " times on the same-host channel)");
+    }
+    if (now >= next_send) {
+      if (!link->conn.Send(bytes)) return drop();
+      ++sent;
+      next_send = now + resend_after;
+      resend_after = std::min(kMaxResendS, 2 * resend_after);
+    }
+    // Wake at least every 50 ms to see a cancelled lease.
+    const int wait_ms = std::clamp(static_cast<int>((next_send - service::MonotonicSeconds()) * 1000) + 1, 1, 50);
+    switch (link->conn.Receive(&in, wait_ms)) {
+      case dds::LocalConnection::Received::kClosed: return drop();
+      case dds::LocalConnection::Received::kTimeout: continue;
+      case dds::LocalConnection::Received::kMessage: break;
+    }
+    msg::ActReply r;
+    if (!dds::Decode<msg::ActReplyPubSubType>(in, &r)) return drop();
+    if (r.lease_id() != req.lease_id() || r.step() != req.step()) continue;  // the answer to an earlier repeat
+    return std::optional<msg::ActReply>(std::move(r));
+  }
+}
+
+WorkerService::Impl::LocalLink* WorkerService::Impl::LinkFor(const msg::ActRequest& req) {
+  const std::string learner = req.learner_id().to_string();
+  for (auto it = links_.begin(); it != links_.end(); ++it) {
+    if (it->learner_id == learner && it->run_id == req.run_id() && it->epoch == req.run_epoch()) {
+      links_.splice(links_.begin(), links_, it);
+      return &links_.front();
+    }
+  }
+  const double now = service::MonotonicSeconds();
+  auto retry = no_link_until_.find(learner);
+  if (retry != no_link_until_.end() && now < retry->second) return nullptr;
+  auto path = dds::LocalChannelPath(options_.dds.domain_id, learner);
+  StatusOr<dds::LocalConnection> conn = path.ok() ? dds::LocalConnection::Connect(*path) : path.status();
+  if (!conn.ok()) {
+    if (retry == no_link_until_.end()) {
+      BTRL_LOG(INFO) << "worker " << options_.worker_id << ": learner " << learner
+                     << " over DDS only (no same-host channel: " << conn.status().message() << ")";
+    }
+    no_link_until_[learner] = now + kLinkRetryS;
+    return nullptr;
+  }
+  no_link_until_.erase(learner);
+  links_.push_front(LocalLink{learner, req.run_id(), req.run_epoch(), std::move(*conn)});
+  if (links_.size() > kMaxLinks) links_.pop_back();
+  return &links_.front();
 }
 
 // Holds the transition completed since the last action, for the next request.

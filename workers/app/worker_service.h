@@ -34,6 +34,9 @@ struct WorkerOptions {
   dds::DdsOptions dds;
   double action_timeout_s = 30; // no reply for this long: the learner is gone, the episode fails
   std::optional<HardwareOptions> hardware;  // set: a hardware worker on this robot
+  // Ask a learner on this host over the same-host action channel (services/common/local_channel.h;
+  // only with the btrl_local profile and DDS-Security off); DDS when it has none.
+  bool local_channel = true;
 };
 
 class WorkerService {
