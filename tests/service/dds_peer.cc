@@ -6,7 +6,11 @@
 //                                    NaN and wrongly sized observations, unknown run ids, stale
 //                                    placements, future policy versions, and a worker announce
 //                                    with an id a live worker holds; prints the learner's
-//                                    rejection counters it then sees.
+//                                    rejection counters it then sees. As a hostile process of the
+//                                    same user, it also connects to the learner's same-host
+//                                    channel sockets (/tmp/btrl-<uid>/d<DOMAIN>-*.sock) and sends
+//                                    bytes that are no message, and a NaN-observation request in
+//                                    the IDL's serialisation; prints what the learner did.
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -29,6 +33,12 @@
 #include <mutex>
 #include <string>
 #include <thread>
+
+#include <glob.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <unistd.h>
 
 #include "btrlPubSubTypes.h"
 
@@ -73,6 +83,72 @@ DataWriterQos ReliableWriter() {
   q.reliability().kind = RELIABLE_RELIABILITY_QOS;
   q.history().kind = KEEP_ALL_HISTORY_QOS;
   return q;
+}
+
+// The same-host channel's sockets of `domain` (named /tmp/btrl-<uid>/d<domain>-<hash>.sock).
+std::vector<std::string> LocalSockets(int domain) {
+  const std::string pattern = "/tmp/btrl-" + std::to_string(getuid()) + "/d" + std::to_string(domain) + "-*.sock";
+  std::vector<std::string> out;
+  glob_t g{};
+  if (glob(pattern.c_str(), 0, nullptr, &g) == 0) {
+    for (size_t i = 0; i < g.gl_pathc; ++i) out.push_back(g.gl_pathv[i]);
+  }
+  globfree(&g);
+  return out;
+}
+
+int ConnectLocal(const std::string& path) {
+  int fd = socket(AF_UNIX, SOCK_SEQPACKET, 0);
+  sockaddr_un a{};
+  a.sun_family = AF_UNIX;
+  std::snprintf(a.sun_path, sizeof a.sun_path, "%s", path.c_str());
+  if (connect(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0) {
+    close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+// One message within 3 s: its length, 0 if the peer closed, -1 if nothing came.
+ssize_t ReceiveLocal(int fd, std::string* out) {
+  pollfd p{fd, POLLIN, 0};
+  if (poll(&p, 1, 3000) <= 0) return -1;
+  out->resize(1 << 16);
+  const ssize_t n = recv(fd, out->data(), out->size(), 0);
+  out->resize(n > 0 ? n : 0);
+  return n;
+}
+
+// A connection that sends no message gets closed; a NaN observation, sent as the IDL's CDR,
+// gets a rejection on the socket. Returns {garbage connections closed, NaN requests rejected}.
+std::pair<int, int> AttackLocal(const std::string& path, btrl::msg::ActRequest r) {
+  std::pair<int, int> result{0, 0};
+  std::string in;
+  if (int fd = ConnectLocal(path); fd >= 0) {
+    send(fd, "this is not CDR", 15, MSG_NOSIGNAL);
+    result.first = ReceiveLocal(fd, &in) == 0;
+    close(fd);
+  }
+  if (int fd = ConnectLocal(path); fd >= 0) {
+    std::vector<float> nan_obs(6, 0.1f);
+    nan_obs[1] = std::nanf("");
+    r.obs(nan_obs);
+    btrl::msg::ActRequestPubSubType type;
+    eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&r)());
+    type.serialize(&r, &payload);
+    send(fd, payload.data, payload.length, MSG_NOSIGNAL);
+    if (ReceiveLocal(fd, &in) > 0) {
+      btrl::msg::ActReplyPubSubType reply_type;
+      eprosima::fastrtps::rtps::SerializedPayload_t back(static_cast<uint32_t>(in.size()));
+      std::memcpy(back.data, in.data(), in.size());
+      back.length = static_cast<uint32_t>(in.size());
+      btrl::msg::ActReply reply;
+      result.second = reply_type.deserialize(&back, &reply) && reply.code() == btrl::msg::REPLY_REJECTED &&
+                      reply.lease_id() == r.lease_id();
+    }
+    close(fd);
+  }
+  return result;
 }
 
 }  // namespace
@@ -140,6 +216,7 @@ int main(int argc, char** argv) {
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   long sent = 0;
+  int local_sockets = -1, local_garbage_closed = 0, local_nan_rejected = 0;
   while (elapsed() < seconds) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     if (mode != "hostile" || live_run == 0) continue;
@@ -185,6 +262,26 @@ int main(int argc, char** argv) {
     r.protocol(99);
     w_request->write(&r);  // another protocol version
     sent += 7;
+    if (local_sockets < 0) {  // once, while the run is live
+      btrl::msg::ActRequest q;
+      q.protocol(btrl::msg::kProtocolVersion);
+      q.worker_id("intruder");
+      {
+        std::lock_guard<std::mutex> l(mu);
+        q.learner_id(live_learner);
+      }
+      q.lease_id(0xbad);
+      q.run_id(live_run);
+      q.run_epoch(live_epoch);
+      q.mode(btrl::msg::MODE_TRAIN);
+      const std::vector<std::string> paths = LocalSockets(domain);
+      local_sockets = static_cast<int>(paths.size());
+      for (const std::string& path : paths) {
+        const auto [closed, rejected] = AttackLocal(path, q);
+        local_garbage_closed += closed;
+        local_nan_rejected += rejected;
+      }
+    }
     // A second worker with a taken id.
     std::string taken;
     {
@@ -206,6 +303,8 @@ int main(int argc, char** argv) {
   std::lock_guard<std::mutex> l(mu);
   std::printf("summaries %ld train %ld eval %ld learners %zu workers %zu sent %ld\n", summaries, summaries_train,
               summaries_eval, learners.size(), workers.size(), sent);
+  std::printf("local sockets %d garbage_closed %d nan_rejected %d\n", local_sockets, local_garbage_closed,
+              local_nan_rejected);
   for (const auto& [id, s] : learners) {
     std::printf("learner %s malformed %llu unknown_run %llu stale %llu future %llu duplicates %llu inserted %llu\n",
                 id.c_str(), (unsigned long long)s.rejected_malformed(), (unsigned long long)s.rejected_unknown_run(),

@@ -4,7 +4,9 @@
 #     btrl library) reads episode summaries and learner status;
 #   - a hostile peer publishes NaN and wrongly sized observations, a NaN-reward transition, unknown
 #     run ids, stale placements, impossible policy versions, another protocol version and a second
-#     worker with a taken id. Each is rejected and counted; the sweep's results equal `btrl train`.
+#     worker with a taken id. Each is rejected and counted; the sweep's results equal `btrl train`;
+#   - the same peer, as a local process of the same user, connects to the learner's same-host
+#     channel socket: bytes that are no message get the connection closed, a NaN request a rejection.
 # Usage: peers_e2e.sh path/to/btrl path/to/dds_peer
 set -uo pipefail
 BTRL="$1"
@@ -70,6 +72,13 @@ if [ -n "$line" ] && [ "$(get malformed)" -ge 1 ] && [ "$(get unknown_run)" -ge 
   pass "hostile traffic rejected and counted by the learner ($line)"
 else
   fail "hostile counters: $(cat "$T/hostile.out" "$T/hostile.err" | head -5)"
+fi
+local=$(grep '^local' "$T/hostile.out" | head -1)
+read -r _ _ sockets _ closed _ nan_rejected <<<"$local"
+if [ "${sockets:-0}" -ge 1 ] && [ "$closed" = "$sockets" ] && [ "$nan_rejected" = "$sockets" ]; then
+  pass "a hostile local process on the same-host channel: no-message bytes closed, a NaN request rejected ($local)"
+else
+  fail "same-host channel under attack: ${local:-no line} $(head -3 "$T/hostile.err")"
 fi
 rejected=$(sed -n 's/.*"rejected_workers":\([0-9]*\).*/\1/p' "$T/svc.db.status.json")
 if [ "${rejected:-0}" -ge 1 ]; then
