@@ -2,7 +2,8 @@
 # End-to-end tests of the sweep service as a user runs it (`btrl up` + `btrl sweep launch`), at
 # tiny budgets:
 #   1. equivalence: a one-run sweep with max_policy_lag 0 gives a curve and validation evaluation
-#      identical to `btrl train` with the same options, with 1 worker and with 3 workers;
+#      identical to `btrl train` with the same options, with 1 worker and with 3 workers (their
+#      requests on the same-host action channel), and with 3 workers over DDS only;
 #   2. failures are invisible: a 3-run sweep during which a worker, the learner and the scheduler
 #      are each SIGKILLed (and restarted by `btrl up`) ends with every run finished and results
 #      identical to a fault-free sweep; episode counts show nothing lost or counted twice;
@@ -60,11 +61,11 @@ results() {  # DB RUN_FILTER -> curve and evaluation rows without run ids
     "SELECT r.num_contexts, r.seed, e.context_idx, e.episode_return, e.outcome, e.steps FROM evaluations e JOIN runs r ON r.id = e.run_id ORDER BY r.num_contexts, r.seed, e.context_idx"
 }
 
-# start_up DOMAIN DB WORKERS [WINDOW]: runs `btrl up` in the background (train window WINDOW,
-# default 1 as `btrl up`'s); echoes nothing, sets UP_PID. The 3-worker equivalence and the fault
+# start_up DOMAIN DB WORKERS [WINDOW [FLAG]]: runs `btrl up` in the background (train window WINDOW,
+# default 1 as `btrl up`'s; FLAG one more flag of `btrl up`); echoes nothing, sets UP_PID. The 3-worker equivalence and the fault
 # sweep use window 2, so the lease-ahead paths (and their recovery from a lost worker) stay tested.
 start_up() {
-  "$BTRL" up --domain "$1" --db "$2" --slots 2 --workers "$3" --train-window "${4:-1}" >"$T/up-$1.log" 2>&1 &
+  "$BTRL" up --domain "$1" --db "$2" --slots 2 --workers "$3" --train-window "${4:-1}" ${5:+"$5"} >"$T/up-$1.log" 2>&1 &
   UP_PID=$!
   PIDS+=("$UP_PID")
 }
@@ -74,21 +75,37 @@ stop_up() {
 }
 
 results "$T/train.db" >"$T/train.csv"
-for workers in 1 3; do
+# 1 and 3 workers on the same-host action channel, and 3 with every request over DDS
+# (--no-local-channel: the path workers on other hosts take).
+for setup in 1 3 3-dds; do
+  workers=${setup%-dds}
+  flag=
   d=$((BASE_DOMAIN + workers))
-  start_up "$d" "$T/svc$workers.db" "$workers" $(( workers > 1 ? 2 : 1 ))
-  if timeout 300 "$BTRL" sweep launch "$T/one.pbtxt" --wait --domain "$d" >"$T/launch$workers.out" 2>"$T/launch$workers.err"; then
-    results "$T/svc$workers.db" >"$T/svc$workers.csv"
-    if [ -s "$T/train.csv" ] && cmp -s "$T/train.csv" "$T/svc$workers.csv" && [ "$(wc -l <"$T/train.csv")" -eq 10 ]; then
-      pass "one-run sweep on btrl up with $workers worker(s) equals btrl train (curve and validation)"
+  if [ "$setup" = 3-dds ]; then
+    flag=--no-local-channel
+    d=$((BASE_DOMAIN + 2))
+  fi
+  start_up "$d" "$T/svc$setup.db" "$workers" $(( workers > 1 ? 2 : 1 )) $flag
+  if timeout 300 "$BTRL" sweep launch "$T/one.pbtxt" --wait --domain "$d" >"$T/launch$setup.out" 2>"$T/launch$setup.err"; then
+    results "$T/svc$setup.db" >"$T/svc$setup.csv"
+    if [ -s "$T/train.csv" ] && cmp -s "$T/train.csv" "$T/svc$setup.csv" && [ "$(wc -l <"$T/train.csv")" -eq 10 ]; then
+      pass "one-run sweep on btrl up with $workers worker(s)${flag:+ over DDS only} equals btrl train (curve and validation)"
     else
-      fail "sweep with $workers worker(s) differs from btrl train: $(diff "$T/train.csv" "$T/svc$workers.csv" | head -5)"
+      fail "sweep with $workers worker(s) ${flag} differs from btrl train: $(diff "$T/train.csv" "$T/svc$setup.csv" | head -5)"
     fi
   else
-    fail "sweep launch with $workers worker(s): $(tail -3 "$T/launch$workers.err") $(tail -5 "$T/up-$d.log")"
+    fail "sweep launch with $workers worker(s) $flag: $(tail -3 "$T/launch$setup.err") $(tail -5 "$T/up-$d.log")"
   fi
   stop_up
 done
+# The channel was what carried the requests: the learner listened, and no worker fell back for want of it.
+if grep -q "same-host action channel" "$T/svc3.db.logs/learner.log" &&
+   ! grep -q "over DDS only" "$T"/svc3.db.logs/worker-*.log &&
+   ! grep -q "same-host action channel" "$T/svc3-dds.db.logs/learner.log"; then
+  pass "workers used the same-host channel by default, and not with --no-local-channel"
+else
+  fail "same-host channel use: $(grep -h "channel\|DDS only" "$T"/svc3*.db.logs/*.log | head -4)"
+fi
 # The stored config names the build that ran it, and `btrl query config` gives back the file.
 stamp=$("$BTRL" sql --db "$T/svc1.db" --format csv "SELECT substr(config_text, 1, 29) FROM sweeps" | tail -1)
 if [ "$stamp" = "# recorded by btrl at commit " ] &&
