@@ -1031,12 +1031,16 @@ void SchedulerService::Impl::PublishStatus(double now) {
       } else if (r.phase == RunState::kDone) {
         episodes += r.options.episodes;
         total += r.options.episodes;
+      } else if (r.phase == RunState::kStopped) {
+        total += r.options.episodes;  // its episodes to come (those done count again on resume)
       }
     }
+    // A stopped sweep has no rate: its runs went back to their checkpoints, so its count fell.
+    if (s.stopped) s.rate.clear();
     s.rate.push_back({now, episodes});
     while (s.rate.size() > 2 && now - s.rate.front().first > 10.0) s.rate.pop_front();
     const double dt = s.rate.back().first - s.rate.front().first;
-    const double eps = dt > 0.5 ? (s.rate.back().second - s.rate.front().second) / dt : 0;
+    const double eps = dt > 0.5 ? std::max(0.0, (s.rate.back().second - s.rate.front().second) / dt) : 0;
     const double eta = eps > 0 ? (total - episodes) / eps : -1;
     st.runs_total(static_cast<int32_t>(s.runs.size()));
     st.runs_pending(pending);

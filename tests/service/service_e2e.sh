@@ -216,7 +216,9 @@ if timeout 60 "$BTRL" sweep launch "$T/three.pbtxt" --domain "$d" >/dev/null 2>"
   sleep 4
   after=$(episodes_in)
   status=$("$BTRL" sweep status 1 --db "$T/stop.db" 2>&1)
-  if [ "$before" = "$after" ] && grep -q "STOPPED" <<<"$status" && [ "$(grep -c "restarting" "$T/up-$d.log")" -ge 1 ]; then
+  # Its status counts every run's episodes still to come, and no rate.
+  if [ "$before" = "$after" ] && grep -q "STOPPED" <<<"$status" && [ "$(grep -c "restarting" "$T/up-$d.log")" -ge 1 ] &&
+     grep -Eq "episodes [0-9]+/450 \| 0\.0 episodes/s \| eta -" <<<"$status"; then
     pass "a stopped sweep stays stopped across a scheduler restart ($after episodes, status says STOPPED)"
   else
     fail "stopped sweep moved or status wrong: episodes $before -> $after; $status"
