@@ -604,36 +604,37 @@ void LearnerService::Impl::SlotLoop(int index) {
         have = true;
       }
     }
-    if (!have) {
-      // Wait for queued work (DDS callbacks, the acceptor) or a request on one of the slot's
-      // same-host connections: the slot thread itself is what a worker's request wakes.
-      fds.assign(1, pollfd{slot.wake_fd, POLLIN, 0});
-      for (const auto& p : slot.peers) fds.push_back(pollfd{p->conn.fd(), POLLIN, 0});
-      if (poll(fds.data(), fds.size(), /*timeout_ms=*/100) <= 0) continue;
-      if (fds[0].revents != 0) {
-        eventfd_t drained;
-        eventfd_read(slot.wake_fd, &drained);
+    if (have) {
+      if (w.peer != nullptr && std::find(slot.peers.begin(), slot.peers.end(), w.peer) == slot.peers.end()) {
+        slot.peers.push_back(w.peer);  // a new connection the acceptor handed over
       }
-      std::vector<std::shared_ptr<LocalPeer>> ready;
-      for (size_t k = 1; k < fds.size(); ++k) {
-        if (fds[k].revents != 0) ready.push_back(slot.peers[k - 1]);
+      const double t0 = service::MonotonicSeconds();
+      switch (w.kind) {
+        case Work::kRequest: HandleRequest(slot, w.request, w.peer); break;
+        case Work::kPlace: HandlePlace(slot, *w.place); break;
+        case Work::kDrop: slot.runs.erase(w.run_id); break;
       }
-      for (const auto& p : ready) {
-        if (!ServeLocal(index, p, &bytes)) p->conn.Close();
-      }
-      std::erase_if(slot.peers, [](const auto& p) { return !p->conn.open(); });
-      continue;
+      UpdateView(slot, service::MonotonicSeconds() - t0);
+      if (slot.peers.empty()) continue;
     }
-    if (w.peer != nullptr && std::find(slot.peers.begin(), slot.peers.end(), w.peer) == slot.peers.end()) {
-      slot.peers.push_back(w.peer);  // a new connection the acceptor handed over
+    // Requests on the slot's same-host connections: after each queued item without waiting, so a
+    // busy queue does not starve them; with none queued, wait for either (the slot thread itself
+    // is what a worker's request wakes).
+    fds.assign(1, pollfd{slot.wake_fd, POLLIN, 0});
+    for (const auto& p : slot.peers) fds.push_back(pollfd{p->conn.fd(), POLLIN, 0});
+    if (poll(fds.data(), fds.size(), have ? 0 : /*timeout_ms=*/100) <= 0) continue;
+    if (fds[0].revents != 0) {
+      eventfd_t drained;
+      eventfd_read(slot.wake_fd, &drained);
     }
-    const double t0 = service::MonotonicSeconds();
-    switch (w.kind) {
-      case Work::kRequest: HandleRequest(slot, w.request, w.peer); break;
-      case Work::kPlace: HandlePlace(slot, *w.place); break;
-      case Work::kDrop: slot.runs.erase(w.run_id); break;
+    std::vector<std::shared_ptr<LocalPeer>> ready;
+    for (size_t k = 1; k < fds.size(); ++k) {
+      if (fds[k].revents != 0) ready.push_back(slot.peers[k - 1]);
     }
-    UpdateView(slot, service::MonotonicSeconds() - t0);
+    for (const auto& p : ready) {
+      if (!ServeLocal(index, p, &bytes)) p->conn.Close();
+    }
+    std::erase_if(slot.peers, [](const auto& p) { return !p->conn.open(); });
   }
 }
 
