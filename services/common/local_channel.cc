@@ -96,10 +96,11 @@ LocalConnection::Received LocalConnection::Receive(std::string* out, int timeout
     if (r == 0) return Received::kTimeout;
     break;
   }
-  // One byte more than the largest message: a longer one is truncated (MSG_TRUNC says so) and refused.
-  out->resize(kLocalMaxMessage + 1);
+  // One byte more than the largest message: a longer one is truncated and refused. The buffer is
+  // the thread's, allocated once, so a message costs a copy of its own size, not of the bound.
+  thread_local std::string buffer(kLocalMaxMessage + 1, '\0');
   for (;;) {
-    const ssize_t n = recv(fd_, out->data(), out->size(), MSG_DONTWAIT);
+    const ssize_t n = recv(fd_, buffer.data(), buffer.size(), MSG_DONTWAIT);
     if (n < 0 && errno == EINTR) continue;
     if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
       out->clear();
@@ -109,7 +110,7 @@ LocalConnection::Received LocalConnection::Receive(std::string* out, int timeout
       out->clear();
       return Received::kClosed;
     }
-    out->resize(static_cast<size_t>(n));
+    out->assign(buffer.data(), static_cast<size_t>(n));
     return Received::kMessage;
   }
 }
